@@ -1,0 +1,70 @@
+// ControlTask::tick() is the body of the inner-rate timer ISR. The same code runs on the board
+// and in the SIL: it only talks to the hardware through hal::Hal.
+//   read samples -> validate / estimate -> [every N-th tick] outer loop -> inner loop
+//   -> arming/failsafe gate -> actuators -> telemetry record -> timing statistics
+#pragma once
+#include <cstdint>
+
+#include "qc/core/controller.hpp"
+#include "qc/core/estimator.hpp"
+#include "qc/hal/hal.hpp"
+
+namespace qc::app {
+
+enum class FlightMode : std::uint8_t { Disarmed = 0, Armed = 1, Failsafe = 2 };
+
+struct TaskConfig {
+  float inner_rate_hz = 1000;
+  std::uint32_t outer_divider = 4;   // outer loop every N inner ticks
+  std::uint32_t sample_hold_ticks = 50;  // hold the last good sample this long, then failsafe
+  std::uint32_t cycle_budget = 0;    // cycles per tick before an overrun is counted (0: off)
+};
+
+struct TaskStats {
+  std::uint32_t ticks = 0;
+  std::uint32_t imu_faults = 0;   // non-finite or implausible IMU samples rejected
+  std::uint32_t pose_faults = 0;  // same for the pose feed
+  std::uint32_t stale_ticks = 0;  // ticks run on held samples
+  std::uint32_t overruns = 0;
+  std::uint32_t max_cycles = 0;
+};
+
+template <class T> class ControlTask {
+ public:
+  ControlTask(hal::Hal& hal, const Params<T>& params, const TaskConfig& cfg);
+
+  void arm() { if (mode_ == FlightMode::Disarmed) mode_ = FlightMode::Armed; }
+  void disarm() { mode_ = FlightMode::Disarmed; }
+  void tick();
+
+  FlightMode mode() const { return mode_; }
+  const TaskStats& stats() const { return stats_; }
+  const State<T>& estimate() const { return x_; }
+  const Reference<T>& reference() const { return ref_; }
+  const Controller<T>& controller() const { return ctrl_; }
+  double time_s() const { return double(stats_.ticks) / double(cfg_.inner_rate_hz); }
+
+ private:
+  void update_estimate();
+  void publish(const InnerOutput<T>& in, std::uint32_t cycles);
+
+  hal::Hal& hal_;
+  TaskConfig cfg_;
+  Controller<T> ctrl_;
+  EstimatorParams<T> est_{};
+  T dt_;
+  State<T> x_{};
+  Reference<T> ref_{};
+  FlightMode mode_ = FlightMode::Disarmed;
+  TaskStats stats_{};
+  std::uint32_t imu_age_ = 0, pose_age_ = 0;
+  bool have_imu_ = false, have_pose_ = false;
+  Vec3<T> gyro_ = Vec3<T>::Zero();
+  hal::ActuatorCommand cmd_{};
+  hal::TelemetryRecord rec_{};
+};
+
+extern template class ControlTask<float>;
+extern template class ControlTask<double>;
+
+}  // namespace qc::app

@@ -1,0 +1,82 @@
+// Second-order command filter that supplies xi_d, xi_d_dot, xi_d_ddot for Eq.(13)-(14).
+//
+//   x1' = x2,  x2' = wn^2 (r - x1) - 2 zeta wn x2,  outputs x1, x2 and x2'.
+// The linear filter is discretised exactly for r held over a period (zero-order hold); the
+// transition matrices come from a 3x3 matrix exponential evaluated once at configuration.
+#pragma once
+#include <cmath>
+
+#include "qc/core/types.hpp"
+
+namespace qc {
+
+template <class T> struct CommandFilterParams {
+  T natural_freq = T(40);  // wn [rad/s]
+  T damping = T(1);        // zeta (1: critically damped, no overshoot)
+};
+
+template <class T> struct CommandFilterCoeffs {
+  T a11, a12, a21, a22;  // Phi
+  T b1, b2;              // Gamma
+  T wn2, two_zeta_wn;
+};
+
+template <class T> struct CommandFilterState {
+  T x1 = T(0), x2 = T(0);
+  bool started = false;
+};
+
+template <class T> struct FilteredCommand {
+  T value, rate, acc;
+};
+
+// exp([[A B];[0 0]] h) for the 2-state filter, by scaling and squaring a Taylor series in double.
+template <class T> CommandFilterCoeffs<T> command_filter_discretise(const CommandFilterParams<T>& p,
+                                                                    T period_s) {
+  using M3 = Eigen::Matrix<double, 3, 3>;
+  const double wn = double(p.natural_freq), z = double(p.damping), h = double(period_s);
+  M3 a = M3::Zero();
+  a(0, 1) = 1.0;
+  a(1, 0) = -wn * wn;
+  a(1, 1) = -2.0 * z * wn;
+  a(1, 2) = wn * wn;
+  a *= h;
+  int squarings = 0;
+  double norm = a.cwiseAbs().rowwise().sum().maxCoeff();
+  while (norm > 0.5 && squarings < 30) {
+    norm *= 0.5;
+    ++squarings;
+  }
+  a /= double(1 << squarings);
+  M3 term = M3::Identity(), e = M3::Identity();
+  for (int k = 1; k <= 14; ++k) {
+    term = term * a / double(k);
+    e += term;
+  }
+  for (int k = 0; k < squarings; ++k) e = e * e;
+  CommandFilterCoeffs<T> c;
+  c.a11 = T(e(0, 0)); c.a12 = T(e(0, 1)); c.a21 = T(e(1, 0)); c.a22 = T(e(1, 1));
+  c.b1 = T(e(0, 2)); c.b2 = T(e(1, 2));
+  c.wn2 = T(wn * wn);
+  c.two_zeta_wn = T(2.0 * z * wn);
+  return c;
+}
+
+// One period: the outputs are the state after the update and the filter's acceleration there.
+// The first call starts the filter at rest on r (no start-up transient).
+template <class T>
+FilteredCommand<T> command_filter_step(const CommandFilterCoeffs<T>& c, CommandFilterState<T>& st,
+                                       T r) {
+  if (!st.started) {
+    st.x1 = r;
+    st.x2 = T(0);
+    st.started = true;
+  }
+  const T x1 = c.a11 * st.x1 + c.a12 * st.x2 + c.b1 * r;
+  const T x2 = c.a21 * st.x1 + c.a22 * st.x2 + c.b2 * r;
+  st.x1 = std::isfinite(x1) ? x1 : r;
+  st.x2 = std::isfinite(x2) ? x2 : T(0);
+  return {st.x1, st.x2, c.wn2 * (r - st.x1) - c.two_zeta_wn * st.x2};
+}
+
+}  // namespace qc

@@ -1,0 +1,120 @@
+// The cascaded NDO + NFTSMC controller: outer loop (position NDO, position law, Eq.(39)) at a
+// divided rate, inner loop (command filter, attitude NDO, attitude law, mixer) every tick.
+// All state is in the members; no globals, no heap, no I/O.
+#pragma once
+#include <cstdint>
+
+#include "qc/core/mixer.hpp"
+#include "qc/core/params.hpp"
+
+namespace qc {
+
+template <class T> struct OuterOutput {
+  PositionLawOutput<T> law{};
+  ThrustCommand<T> thrust{};
+  Vec3<T> d_hat = Vec3<T>::Zero();  // d4..d6 estimates
+};
+
+template <class T> struct InnerOutput {
+  AttitudeReference<T> ref{};
+  AttitudeLawOutput<T> law{};
+  Vec3<T> d_hat = Vec3<T>::Zero();     // d1..d3 estimates
+  Vec4<T> u_cmd = Vec4<T>::Zero();     // U1..U4 commanded
+  Vec4<T> u_applied = Vec4<T>::Zero(); // what the NDOs take as applied (see NdoInput)
+  MixerOutput<T> mixer{};
+};
+
+template <class T> struct ControllerState {
+  NdoState<T> ndo_attitude{}, ndo_position{};
+  CommandFilterState<T> filter_phi{}, filter_theta{};
+  Vec4<T> motor_model = Vec4<T>::Zero();  // modelled rotor speeds (NdoInput::Achieved)
+  bool motor_model_started = false;
+  Vec3<T> u_att_applied = Vec3<T>::Zero();  // attitude U applied over the period just ended
+  Vec3<T> v_sum = Vec3<T>::Zero();          // sum of applied [Ux Uy Uz] since the last outer step
+  std::uint32_t v_count = 0;
+  OuterOutput<T> outer{};
+  InnerOutput<T> inner{};
+};
+
+template <class T> class Controller {
+ public:
+  Controller(const Params<T>& params, T inner_rate_hz, T outer_rate_hz)
+      : p_(params),
+        model_(model_coefficients(params.airframe)),
+        mixer_(mixer_coefficients(params.airframe)),
+        ndo_att_(ndo_discretise(params.ndo_attitude, T(1) / inner_rate_hz)),
+        ndo_pos_(ndo_discretise(params.ndo_position, T(1) / outer_rate_hz)),
+        filter_(command_filter_discretise(params.command_filter, T(1) / inner_rate_hz)),
+        motor_alpha_(params.airframe.motor_time_constant > T(0)
+                         ? T(1) - std::exp(-T(1) / (inner_rate_hz * params.airframe.motor_time_constant))
+                         : T(1)) {
+    reset();
+  }
+
+  void reset() {
+    st_ = ControllerState<T>{};
+    st_.outer.thrust.u4 = p_.airframe.gravity;
+  }
+
+  // Position NDO (Eq.(3), j = 4..6), position law (Eq.(28), (35), (36)) and Eq.(39).
+  void outer_step(const State<T>& x, const Reference<T>& ref) {
+    const Vec3<T> v_applied = st_.v_count > 0 ? Vec3<T>(st_.v_sum / T(st_.v_count))
+                                              : Vec3<T>(thrust_direction(x.euler) * st_.outer.thrust.u4);
+    st_.v_sum.setZero();
+    st_.v_count = 0;
+    OuterOutput<T>& o = st_.outer;
+    o.d_hat = ndo_update(ndo_pos_, st_.ndo_position, x.vel, position_drift(model_, x.vel), v_applied);
+    o.law = position_nftsmc(p_.position, x.pos, x.vel, ref, position_drift(model_, x.vel), o.d_hat);
+    o.thrust = thrust_vector_to_attitude(p_.thrust, o.law.u, x.euler(2));
+  }
+
+  // Command filter, attitude NDO (Eq.(3), i = 1..3), attitude law (Eq.(13)-(15)), mixer.
+  const InnerOutput<T>& inner_step(const State<T>& x, const Reference<T>& ref) {
+    InnerOutput<T>& o = st_.inner;
+    const FilteredCommand<T> phi = command_filter_step(filter_, st_.filter_phi, st_.outer.thrust.phi_d);
+    const FilteredCommand<T> theta =
+        command_filter_step(filter_, st_.filter_theta, st_.outer.thrust.theta_d);
+    o.ref.angle = Vec3<T>(phi.value, theta.value, ref.yaw);
+    o.ref.rate = Vec3<T>(phi.rate, theta.rate, ref.yaw_rate);
+    o.ref.acc = Vec3<T>(phi.acc, theta.acc, ref.yaw_acc);
+
+    const Vec3<T> drift = attitude_drift(model_, x.euler_rate);
+    o.d_hat = ndo_update(ndo_att_, st_.ndo_attitude, x.euler_rate, drift, st_.u_att_applied);
+    o.law = attitude_nftsmc(p_.attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+    o.u_cmd = Vec4<T>(o.law.u(0), o.law.u(1), o.law.u(2), st_.outer.thrust.u4);
+    o.mixer = mix(mixer_, o.u_cmd);
+    o.u_applied = p_.ndo_input == NdoInput::Commanded ? o.u_cmd : modelled_u(o.mixer.rotor_speed);
+
+    st_.u_att_applied = o.u_applied.template head<3>();
+    st_.v_sum += thrust_direction(x.euler) * o.u_applied(3);
+    ++st_.v_count;
+    return o;
+  }
+
+  const ControllerState<T>& state() const { return st_; }
+  const Params<T>& params() const { return p_; }
+  const MixerCoeffs<T>& mixer_coeffs() const { return mixer_; }
+
+ private:
+  // First-order motor lag model: the U the rotors produce on average over the coming period.
+  Vec4<T> modelled_u(const Vec4<T>& w_cmd) {
+    if (!st_.motor_model_started) {
+      st_.motor_model = w_cmd;
+      st_.motor_model_started = true;
+    }
+    const Vec4<T> w0 = st_.motor_model;
+    st_.motor_model = w0 + motor_alpha_ * (w_cmd - w0);
+    const Vec4<T> w_mid = T(0.5) * (w0 + st_.motor_model);
+    return rotor_squares_to_u(mixer_, Vec4<T>(w_mid.cwiseProduct(w_mid)));
+  }
+
+  Params<T> p_;
+  ModelCoefficients<T> model_;
+  MixerCoeffs<T> mixer_;
+  NdoCoeffs<T> ndo_att_, ndo_pos_;
+  CommandFilterCoeffs<T> filter_;
+  T motor_alpha_;
+  ControllerState<T> st_;
+};
+
+}  // namespace qc

@@ -1,0 +1,48 @@
+// State estimate for the laws from the HAL's samples: sensor validation and the Euler-rate
+// kinematics (body rates p, q, r -> phidot, thetadot, psidot for ZYX angles).
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "qc/core/math.hpp"
+#include "qc/core/types.hpp"
+
+namespace qc {
+
+template <class T> struct EstimatorParams {
+  T max_rate = T(35);       // |gyro| plausibility bound [rad/s] (2000 deg/s IMU range)
+  T max_tilt = T(1.4);      // |phi|, |theta| plausibility bound [rad]
+  T max_position = T(1e3);  // [m]
+  T max_velocity = T(50);   // [m/s]
+  T cos_theta_min = T(0.1); // floor on cos(theta) in the kinematics (gimbal-lock guard)
+};
+
+// W(phi, theta)^-1: Euler rates from body rates.
+template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<T>& pqr, T cos_theta_min) {
+  const T sf = std::sin(euler(0)), cf = std::cos(euler(0));
+  T ct = std::cos(euler(1));
+  ct = ct >= T(0) ? std::fmax(ct, cos_theta_min) : std::fmin(ct, -cos_theta_min);
+  const T tt = std::sin(euler(1)) / ct;
+  return Vec3<T>(pqr(0) + sf * tt * pqr(1) + cf * tt * pqr(2), cf * pqr(1) - sf * pqr(2),
+                 (sf * pqr(1) + cf * pqr(2)) / ct);
+}
+
+template <class T> bool all_finite(const Vec3<T>& v) {
+  return std::isfinite(v(0)) && std::isfinite(v(1)) && std::isfinite(v(2));
+}
+
+template <class T> bool within(const Vec3<T>& v, T limit) {
+  return all_finite(v) && v.cwiseAbs().maxCoeff() <= limit;
+}
+
+template <class T> bool gyro_plausible(const EstimatorParams<T>& p, const Vec3<T>& pqr) {
+  return within(pqr, p.max_rate);
+}
+
+template <class T>
+bool pose_plausible(const EstimatorParams<T>& p, const Vec3<T>& pos, const Vec3<T>& vel, const Vec3<T>& euler) {
+  return within(pos, p.max_position) && within(vel, p.max_velocity) && all_finite(euler) &&
+         std::fabs(euler(0)) <= p.max_tilt && std::fabs(euler(1)) <= p.max_tilt;
+}
+
+}  // namespace qc

@@ -1,0 +1,97 @@
+// Mixer: U1..U4 -> rotor speeds, through the corrected U definitions (seed-notes Sec. 1):
+//   U1 = l kappa (W4^2 - W2^2)/Ix        U2 = l kappa (W3^2 - W1^2)/Iy
+//   U3 = tau (W2^2 + W4^2 - W1^2 - W3^2)/Iz   U4 = kappa (W1^2 + W2^2 + W3^2 + W4^2)/m
+//
+// Work is done on n_i = W_i^2, where the map is linear. Desaturation priority, as PX4 and
+// Betaflight order it: roll/pitch first, then yaw, then collective thrust:
+//   1. roll/pitch spread wider than the rotor range: scale roll/pitch down, drop yaw;
+//   2. yaw scaled down to the largest fraction that still fits beside roll/pitch;
+//   3. collective shifted into the range that is left (thrust gives way last).
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "qc/core/math.hpp"
+#include "qc/core/model.hpp"
+#include "qc/core/types.hpp"
+
+namespace qc {
+
+struct MixerSaturation {
+  bool roll_pitch = false;
+  bool yaw = false;
+  bool thrust_low = false;
+  bool thrust_high = false;
+  bool any() const { return roll_pitch || yaw || thrust_low || thrust_high; }
+};
+
+template <class T> struct MixerCoeffs {
+  T roll, pitch, yaw, thrust;  // U per unit n: l kappa/Ix, l kappa/Iy, tau/Iz, kappa/m
+  T n_min, n_max;              // rotor_min^2, rotor_max^2
+};
+
+template <class T> struct MixerOutput {
+  Vec4<T> rotor_speed = Vec4<T>::Zero();  // W1..W4 [rad/s]
+  Vec4<T> u_achieved = Vec4<T>::Zero();   // U1..U4 the rotors produce
+  MixerSaturation saturation;
+};
+
+template <class T> MixerCoeffs<T> mixer_coefficients(const Airframe<T>& af) {
+  return {af.arm * af.kappa / af.Ix, af.arm * af.kappa / af.Iy, af.tau / af.Iz, af.kappa / af.mass,
+          af.rotor_min * af.rotor_min, af.rotor_max * af.rotor_max};
+}
+
+// Forward map n = W^2 -> U (the corrected U definitions).
+template <class T> Vec4<T> rotor_squares_to_u(const MixerCoeffs<T>& c, const Vec4<T>& n) {
+  return Vec4<T>(c.roll * (n(3) - n(1)), c.pitch * (n(2) - n(0)),
+                 c.yaw * (n(1) + n(3) - n(0) - n(2)), c.thrust * (n(0) + n(1) + n(2) + n(3)));
+}
+
+template <class T> MixerOutput<T> mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd) {
+  MixerOutput<T> out;
+  Vec4<T> u;
+  for (int i = 0; i < 4; ++i) u(i) = std::isfinite(u_cmd(i)) ? u_cmd(i) : T(0);
+  const T span = c.n_max - c.n_min;
+  // Exact inverse, split by axis.
+  const T r = u(0) / (T(2) * c.roll), pq = u(1) / (T(2) * c.pitch), y = u(2) / (T(4) * c.yaw);
+  Vec4<T> rp(-pq, -r, pq, r);
+  const Vec4<T> yaw_dir(-1, 1, -1, 1);
+  T collective = u(3) / (T(4) * c.thrust);
+
+  // 1. roll/pitch
+  T rp_spread = rp.maxCoeff() - rp.minCoeff();
+  T yaw_scale = T(1);
+  if (rp_spread > span) {
+    rp *= span / rp_spread;
+    out.saturation.roll_pitch = true;
+    yaw_scale = T(0);
+  } else if (y != T(0)) {
+    // 2. yaw: largest a in [0,1] with spread(rp + a y dir) <= span. Only pairs where yaw pushes
+    // apart (i in the direction of y, j against it) constrain a.
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        if (yaw_dir(i) * y > T(0) && yaw_dir(j) * y < T(0)) {
+          const T room = (span - (rp(i) - rp(j))) / (T(2) * std::fabs(y));
+          yaw_scale = std::min(yaw_scale, std::max(room, T(0)));
+        }
+    if (yaw_scale < T(1)) out.saturation.yaw = true;
+  }
+  const Vec4<T> diff = rp + yaw_scale * y * yaw_dir;
+  // 3. collective
+  const T lo = c.n_min - diff.minCoeff(), hi = c.n_max - diff.maxCoeff();
+  if (collective < lo) {
+    collective = lo;
+    out.saturation.thrust_low = true;
+  }
+  if (collective > hi) {
+    collective = hi;
+    out.saturation.thrust_high = true;
+  }
+  Vec4<T> n;
+  for (int i = 0; i < 4; ++i) n(i) = clamp(collective + diff(i), c.n_min, c.n_max);
+  out.rotor_speed = n.cwiseSqrt();
+  out.u_achieved = rotor_squares_to_u(c, n);
+  return out;
+}
+
+}  // namespace qc

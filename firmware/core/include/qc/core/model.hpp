@@ -1,0 +1,65 @@
+// The corrected quadrotor model of Eq.(1)-(2): airframe constants, a1..a9, f(X2).
+#pragma once
+#include "qc/core/types.hpp"
+
+namespace qc {
+
+// Physical airframe. Rotor numbering follows the corrected U definitions (+ configuration):
+// rotors 1,3 on the body x axis (front/back), 2,4 on the y axis; 2,4 spin opposite to 1,3.
+template <class T> struct Airframe {
+  T mass;                 // m [kg]
+  T arm;                  // l [m]
+  T Ix, Iy, Iz;           // [kg m^2] (Table 1 prints N s^2/rad: erratum)
+  T kappa;                // thrust constant [N s^2/rad^2]
+  T tau;                  // rotor drag-torque constant [N m s^2/rad^2]
+  T J_phi, J_theta, J_psi;  // rotational drag [N m s/rad]
+  T J_x, J_y, J_z;        // translational drag [N s/m]
+  T gravity;              // g [m/s^2]
+  T rotor_min, rotor_max;  // rotor-speed limits [rad/s]
+  T motor_time_constant;  // first-order motor lag [s] (0: none)
+};
+
+// a1..a9 of Eq.(1), with the errata a1 = (Iy-Iz)/Ix and a6 = J_psi/Iz.
+template <class T> struct ModelCoefficients {
+  T a[10];  // a[1]..a[9] used; a[0] unused so indices match the paper
+  T g;
+};
+
+template <class T> ModelCoefficients<T> model_coefficients(const Airframe<T>& af) {
+  ModelCoefficients<T> c{};
+  c.a[1] = (af.Iy - af.Iz) / af.Ix;
+  c.a[2] = af.J_phi / af.Ix;
+  c.a[3] = (af.Iz - af.Ix) / af.Iy;
+  c.a[4] = af.J_theta / af.Iy;
+  c.a[5] = (af.Ix - af.Iy) / af.Iz;
+  c.a[6] = af.J_psi / af.Iz;
+  c.a[7] = af.J_x / af.mass;
+  c.a[8] = af.J_y / af.mass;
+  c.a[9] = af.J_z / af.mass;
+  c.g = af.gravity;
+  return c;
+}
+
+// Eq.(2): f(X2i), i = 1..3, the attitude drift terms.
+template <class T> Vec3<T> attitude_drift(const ModelCoefficients<T>& c, const Vec3<T>& w) {
+  return Vec3<T>(c.a[1] * w(1) * w(2) - c.a[2] * w(0),
+                 c.a[3] * w(0) * w(2) - c.a[4] * w(1),
+                 c.a[5] * w(1) * w(0) - c.a[6] * w(2));
+}
+
+// Eq.(2): f(X2j), j = 4..6, the position drift terms (z up, gravity included).
+template <class T> Vec3<T> position_drift(const ModelCoefficients<T>& c, const Vec3<T>& v) {
+  return Vec3<T>(-c.a[7] * v(0), -c.a[8] * v(1), -c.g - c.a[9] * v(2));
+}
+
+// Eq.(2): [Ux Uy Uz] = thrust direction(phi, theta, psi) * U4, with the corrected x/y terms.
+template <class T> Vec3<T> thrust_direction(const Vec3<T>& euler) {
+  using std::cos;
+  using std::sin;
+  const T cf = cos(euler(0)), sf = sin(euler(0));
+  const T ct = cos(euler(1)), st = sin(euler(1));
+  const T cp = cos(euler(2)), sp = sin(euler(2));
+  return Vec3<T>(cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct);
+}
+
+}  // namespace qc

@@ -1,0 +1,102 @@
+// All tunables in one aggregate, with the two named presets.
+//   paper  - Sec. 4.1 gains on the Table 1 airframe, ideal actuators, only the guards the laws
+//            need to stay finite; meant for a 20 kHz inner loop (seed-notes 2.2).
+//   flight - retuned for the default 1 kHz / 250 Hz rates on a realistic airframe with rotor
+//            limits and motor lag. Every field that differs from the paper is listed in README.md.
+#pragma once
+#include "qc/core/attitude_nftsmc.hpp"
+#include "qc/core/command_filter.hpp"
+#include "qc/core/model.hpp"
+#include "qc/core/ndo.hpp"
+#include "qc/core/position_nftsmc.hpp"
+#include "qc/core/thrust_extraction.hpp"
+#include "qc/core/trajectory.hpp"
+
+namespace qc {
+
+// Which U the NDOs take as "applied" in Eq.(3).
+enum class NdoInput {
+  Commanded,  // the law's U1..U4 (ideal actuators, as the paper simulates)
+  Achieved,   // what the rotors produce: mixer output through a model of the motor lag
+};
+
+template <class T> struct Params {
+  const char* name = "";
+  Airframe<T> airframe{};
+  NdoParams<T> ndo_attitude{};
+  NdoParams<T> ndo_position{};
+  AttitudeNftsmcParams<T> attitude{};
+  PositionNftsmcParams<T> position{};
+  ThrustExtractionParams<T> thrust{};
+  CommandFilterParams<T> command_filter{};
+  TrajectoryParams<T> trajectory{};
+  NdoInput ndo_input = NdoInput::Commanded;
+  T inner_rate_hz = T(1000);  // defaults for this set; the SIL and the board may override
+  T outer_rate_hz = T(250);
+};
+
+// Table 1 (Liu's body, Luukkonen's rotor constants); rotor limits 0..2000 rad/s (seed-notes 2.5).
+template <class T> Airframe<T> table1_airframe() {
+  Airframe<T> a{};
+  a.mass = T(2); a.arm = T(0.2);
+  a.Ix = T(1.25); a.Iy = T(1.25); a.Iz = T(2.5);
+  a.kappa = T(2.98e-6); a.tau = T(1.15e-7);
+  a.J_phi = a.J_theta = a.J_psi = T(0.012);
+  a.J_x = a.J_y = a.J_z = T(0.01);
+  a.gravity = T(9.81);
+  a.rotor_min = T(0); a.rotor_max = T(2000);
+  a.motor_time_constant = T(0);
+  return a;
+}
+
+// A physically consistent 0.47 kg quadrotor: Luukkonen (2011) "Modelling and control of
+// quadcopter" (m, l, I, kappa, tau, translational drag 0.25 kg/s), with rotor limits
+// 100..1000 rad/s (hover ~620 rad/s, thrust/weight 2.6), a 20 ms motor lag and small
+// rotational drag (1e-4 N m s/rad, not given by Luukkonen).
+template <class T> Airframe<T> luukkonen_airframe() {
+  Airframe<T> a{};
+  a.mass = T(0.468); a.arm = T(0.225);
+  a.Ix = T(4.856e-3); a.Iy = T(4.856e-3); a.Iz = T(8.801e-3);
+  a.kappa = T(2.98e-6); a.tau = T(1.14e-7);
+  a.J_phi = a.J_theta = a.J_psi = T(1e-4);
+  a.J_x = a.J_y = a.J_z = T(0.25);
+  a.gravity = T(9.81);
+  a.rotor_min = T(100); a.rotor_max = T(1000);
+  a.motor_time_constant = T(0.02);
+  return a;
+}
+
+template <class T> Params<T> paper_params() {
+  Params<T> p;
+  p.name = "paper";
+  p.airframe = table1_airframe<T>();
+  // NDO, attitude and position gains: the struct defaults are Sec. 4.1's values.
+  p.position.reading = ExponentReading::AsPrinted;
+  p.ndo_input = NdoInput::Commanded;
+  p.command_filter.natural_freq = T(40);
+  p.thrust.uz_min = T(2.0);
+  p.thrust.tilt_max = T(0.6);
+  p.inner_rate_hz = T(20000);
+  p.outer_rate_hz = T(1000);
+  return p;
+}
+
+template <class T> Params<T> flight_params() {
+  Params<T> p = paper_params<T>();
+  p.name = "flight";
+  p.airframe = luukkonen_airframe<T>();
+  p.ndo_input = NdoInput::Achieved;
+  // Attitude: lambda 1e-4 -> 0.08 puts the law's fast mode (time constant lambda gamma
+  // |edot|^(gamma-1)) at ~90 ms, slower than the 20 ms motor lag and stable at 1 kHz;
+  // k1 = k2 = 6 (from 1.5/1.2) give the reaching law ~10 rad/s bandwidth near s = 0.
+  p.attitude.lambda = Vec3<T>::Constant(T(0.08));
+  p.attitude.reach.k1 = T(6);
+  p.attitude.reach.k2 = T(6);
+  // Position: the p/q reading (g2 = 5/3, Feng-Yu-Man / Yang-Yang form) instead of q = 3.
+  p.position.reading = ExponentReading::Ratio;
+  p.inner_rate_hz = T(1000);
+  p.outer_rate_hz = T(250);
+  return p;
+}
+
+}  // namespace qc

@@ -1,0 +1,45 @@
+// Host HAL backend: the board's interface implemented on the software plant. Sensors are the
+// plant's state plus the scenario's measurement noise; time is counted in ticks, not wall time.
+#pragma once
+#include <cstdint>
+#include <random>
+
+#include "qc/hal/hal.hpp"
+#include "qc/sim/plant.hpp"
+#include "qc/sim/scenario.hpp"
+
+namespace qc::hal {
+
+class HostHal final : public Hal {
+ public:
+  HostHal(const sim::Plant& plant, const sim::NoiseSigmas& noise, double tick_period_s,
+          std::uint64_t seed, std::uint32_t pose_divider = 1);
+
+  void advance_tick() { ++tick_; }
+  std::uint64_t micros() override;
+  std::uint32_t cycle_count() override { return 0; }  // no cycle model on the host
+  void read_imu(ImuSample& out) override;
+  void read_pose(PoseSample& out) override;
+  void write_actuators(const ActuatorCommand& cmd) override { cmd_ = cmd; }
+  void write_telemetry(const TelemetryRecord& rec) override { rec_ = rec; }
+  void kick_watchdog() override { ++watchdog_kicks_; }
+
+  const ActuatorCommand& last_command() const { return cmd_; }
+  const TelemetryRecord& last_telemetry() const { return rec_; }
+  std::uint64_t watchdog_kicks() const { return watchdog_kicks_; }
+
+ private:
+  float noisy(double value, double sigma);
+
+  const sim::Plant& plant_;
+  sim::NoiseSigmas noise_;
+  double period_;
+  std::uint32_t pose_divider_;
+  std::uint64_t tick_ = 0, watchdog_kicks_ = 0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  ActuatorCommand cmd_{};
+  TelemetryRecord rec_{};
+};
+
+}  // namespace qc::hal

@@ -1,0 +1,38 @@
+#include "qc/hal/host/host_hal.hpp"
+
+namespace qc::hal {
+
+HostHal::HostHal(const sim::Plant& plant, const sim::NoiseSigmas& noise, double tick_period_s,
+                 std::uint64_t seed, std::uint32_t pose_divider)
+    : plant_(plant), noise_(noise), period_(tick_period_s),
+      pose_divider_(pose_divider == 0 ? 1 : pose_divider), rng_(seed) {}
+
+std::uint64_t HostHal::micros() { return static_cast<std::uint64_t>(double(tick_) * period_ * 1e6); }
+
+float HostHal::noisy(double value, double sigma) {
+  return static_cast<float>(sigma > 0 ? value + sigma * normal_(rng_) : value);
+}
+
+void HostHal::read_imu(ImuSample& out) {
+  const auto pqr = plant_.body_rates();
+  out.t_us = micros();
+  for (int i = 0; i < 3; ++i) {
+    out.gyro[i] = noisy(pqr[i], noise_.gyro);
+    out.accel[i] = 0.0f;  // not used by the laws yet
+  }
+  out.fresh = true;
+}
+
+void HostHal::read_pose(PoseSample& out) {
+  out.fresh = tick_ % pose_divider_ == 0;
+  if (!out.fresh) return;
+  const sim::PlantState& x = plant_.state();
+  out.t_us = micros();
+  for (int i = 0; i < 3; ++i) {
+    out.pos[i] = noisy(x.pos[i], noise_.pos);
+    out.vel[i] = noisy(x.vel[i], noise_.vel);
+    out.euler[i] = noisy(x.euler[i], noise_.angle);
+  }
+}
+
+}  // namespace qc::hal

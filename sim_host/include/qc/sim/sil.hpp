@@ -1,0 +1,58 @@
+// The SIL: the firmware's ControlTask on the host HAL, a simulated timer stepping the plant.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "qc/sim/plant.hpp"
+
+namespace qc::sim {
+
+struct SilConfig {
+  int scenario = 2;
+  std::string params = "flight";     // paper | flight
+  std::string controller = "nftsmc";
+  ActuatorMode actuators = ActuatorMode::Rotors;
+  double rate_inner_hz = 0;          // 0: the parameter set's default
+  double rate_outer_hz = 0;
+  double duration_s = 20;
+  double plant_dt_s = 1e-4;          // RK4 sub-step upper bound
+  std::uint64_t seed = 1;
+  bool double_scalar = false;        // run the double-precision core instead of float
+  double log_rate_hz = 200;
+  std::array<double, 2> metric_window_s{5, 20};
+  double settling_tolerance_m = 0.1;
+  double divergence_limit_m = 50;    // |position error| that declares divergence
+};
+
+// One logged row (sampled at log_rate_hz).
+struct SilSample {
+  double t;
+  PlantState x;
+  std::array<double, 3> ref_euler, ref_pos, err_pos, err_euler;
+  std::array<double, 4> u_cmd, rotor;
+  std::array<double, 6> d, d_hat;
+  std::uint8_t saturation, mode;
+};
+
+struct SilSummary {
+  bool finite = true;
+  bool diverged = false;
+  double diverged_at_s = -1;
+  double rate_inner_hz = 0, rate_outer_hz = 0;
+  std::array<double, 2> window{};
+  std::array<double, 3> pos_rms{}, pos_max{}, att_rms{};
+  std::array<double, 6> ndo_rms{};
+  double saturation_fraction = 0;
+  double settling_time_s = -1;  // -1: never settled
+  std::uint64_t ticks = 0;
+  std::uint32_t sensor_faults = 0;
+};
+
+using SampleSink = std::function<void(const SilSample&)>;
+
+// Throws std::invalid_argument for an unusable configuration.
+SilSummary run_sil(const SilConfig& cfg, const SampleSink& sink = {});
+
+}  // namespace qc::sim

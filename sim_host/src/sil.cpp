@@ -1,0 +1,170 @@
+#include "qc/sim/sil.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "qc/app/control_task.hpp"
+#include "qc/hal/host/host_hal.hpp"
+#include "qc/sim/scenario.hpp"
+
+namespace qc::sim {
+namespace {
+
+template <class T> Params<T> params_by_name(const std::string& name) {
+  if (name == "paper") return paper_params<T>();
+  if (name == "flight") return flight_params<T>();
+  throw std::invalid_argument("unknown parameter set '" + name + "' (paper|flight)");
+}
+
+struct Accumulator {
+  std::array<double, 3> pos_sq{}, pos_max{}, att_sq{};
+  std::array<double, 6> ndo_sq{};
+  std::uint64_t n = 0, saturated = 0, total = 0;
+  double last_unsettled_t = 0;
+};
+
+bool finite_state(const PlantState& x) {
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(x.euler[i]) || !std::isfinite(x.rate[i]) || !std::isfinite(x.pos[i]) ||
+        !std::isfinite(x.vel[i]))
+      return false;
+  return true;
+}
+
+template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& sink) {
+  if (cfg.controller != "nftsmc") throw std::invalid_argument("unknown controller '" + cfg.controller + "'");
+  const Params<T> params = params_by_name<T>(cfg.params);
+  const double inner = cfg.rate_inner_hz > 0 ? cfg.rate_inner_hz : double(params.inner_rate_hz);
+  const double outer = cfg.rate_outer_hz > 0 ? cfg.rate_outer_hz : double(params.outer_rate_hz);
+  if (!(inner >= 50 && inner <= 100000)) throw std::invalid_argument("--rate-inner must be in [50, 100000] Hz");
+  if (!(outer > 0 && outer <= inner)) throw std::invalid_argument("--rate-outer must be in (0, rate-inner]");
+  const double ratio = inner / outer;
+  const auto divider = static_cast<std::uint32_t>(std::lround(ratio));
+  if (std::fabs(ratio - double(divider)) > 1e-9 * ratio)
+    throw std::invalid_argument("--rate-outer must divide --rate-inner");
+  if (!(cfg.duration_s > 0 && cfg.duration_s <= 3600)) throw std::invalid_argument("--duration must be in (0, 3600] s");
+
+  const ScenarioSpec spec = scenario_spec(cfg.scenario);
+  const DisturbanceModel dist(spec, cfg.duration_s, cfg.seed);
+  Airframe<double> af;
+  {
+    const Params<double> pd = params_by_name<double>(cfg.params);
+    af = pd.airframe;
+  }
+  Plant plant(af, cfg.actuators);
+  // Start at rest in the air (as the paper), rotors spinning at hover.
+  const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
+  plant.mutable_state().rotor = {hover, hover, hover, hover};
+
+  const double period = 1.0 / inner;
+  const int substeps = std::max(1, int(std::ceil(period / cfg.plant_dt_s - 1e-9)));
+  const double h = period / substeps;
+  hal::HostHal hal(plant, spec.noise, period, cfg.seed);
+  app::TaskConfig tc;
+  tc.inner_rate_hz = float(inner);
+  tc.outer_divider = divider;
+  app::ControlTask<T> task(hal, params, tc);
+  task.arm();
+
+  SilSummary sum;
+  sum.rate_inner_hz = inner;
+  sum.rate_outer_hz = outer;
+  sum.window = {std::min(cfg.metric_window_s[0], cfg.duration_s), std::min(cfg.metric_window_s[1], cfg.duration_s)};
+  Accumulator acc;
+  const auto ticks = static_cast<std::uint64_t>(std::llround(cfg.duration_s * inner));
+  const std::uint64_t log_every = std::max<std::uint64_t>(1, std::llround(inner / std::max(cfg.log_rate_hz, 1e-3)));
+
+  for (std::uint64_t k = 0; k < ticks; ++k) {
+    const double t = double(k) * period;
+    task.tick();
+    const hal::ActuatorCommand& cmd = hal.last_command();
+    const hal::TelemetryRecord& rec = hal.last_telemetry();
+    const PlantState& x = plant.state();
+    const Disturbance d = dist(t);
+
+    std::array<double, 3> ep, ea;
+    for (int i = 0; i < 3; ++i) {
+      ep[i] = x.pos[i] - double(rec.ref_pos[i]);
+      ea[i] = x.euler[i] - double(rec.ref_euler[i]);
+    }
+    ea[2] = std::remainder(ea[2], 2.0 * 3.141592653589793);
+    // With ideal actuators the mixer's rotor limits are not in the loop: count only the laws'.
+    const std::uint8_t mask = cfg.actuators == ActuatorMode::Ideal ? 0xF0 : 0xFF;
+    const bool sat = (rec.saturation & mask) != 0;
+    ++acc.total;
+    acc.saturated += sat ? 1 : 0;
+    const double en = std::sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]);
+    if (!(en <= cfg.settling_tolerance_m)) acc.last_unsettled_t = t;
+    if (t >= sum.window[0] && t <= sum.window[1]) {
+      ++acc.n;
+      for (int i = 0; i < 3; ++i) {
+        acc.pos_sq[i] += ep[i] * ep[i];
+        acc.pos_max[i] = std::max(acc.pos_max[i], std::fabs(ep[i]));
+        acc.att_sq[i] += ea[i] * ea[i];
+      }
+      for (int i = 0; i < 6; ++i) {
+        const double e = double(rec.d_hat[i]) - d[i];
+        acc.ndo_sq[i] += e * e;
+      }
+    }
+    if (sink && k % log_every == 0) {
+      SilSample s;
+      s.t = t;
+      s.x = x;
+      for (int i = 0; i < 3; ++i) {
+        s.ref_euler[i] = rec.ref_euler[i];
+        s.ref_pos[i] = rec.ref_pos[i];
+      }
+      s.err_pos = ep;
+      s.err_euler = ea;
+      for (int i = 0; i < 4; ++i) {
+        s.u_cmd[i] = rec.u_cmd[i];
+        s.rotor[i] = rec.rotor[i];
+      }
+      s.d = d;
+      for (int i = 0; i < 6; ++i) s.d_hat[i] = rec.d_hat[i];
+      s.saturation = rec.saturation;
+      s.mode = rec.mode;
+      sink(s);
+    }
+
+    std::array<double, 4> u, w;
+    for (int i = 0; i < 4; ++i) {
+      u[i] = cmd.u[i];
+      w[i] = cmd.rotor_rad_s[i];
+    }
+    plant.set_command(u, w);
+    for (int j = 0; j < substeps; ++j) plant.step(t + j * h, h, dist);
+    hal.advance_tick();
+
+    if (!finite_state(plant.state()) || !(en < cfg.divergence_limit_m)) {
+      sum.diverged = true;
+      sum.finite = finite_state(plant.state());
+      sum.diverged_at_s = t;
+      break;
+    }
+  }
+  sum.ticks = task.stats().ticks;
+  sum.sensor_faults = task.stats().imu_faults + task.stats().pose_faults;
+  const double n = double(std::max<std::uint64_t>(acc.n, 1));
+  for (int i = 0; i < 3; ++i) {
+    sum.pos_rms[i] = std::sqrt(acc.pos_sq[i] / n);
+    sum.pos_max[i] = acc.pos_max[i];
+    sum.att_rms[i] = std::sqrt(acc.att_sq[i] / n);
+  }
+  for (int i = 0; i < 6; ++i) sum.ndo_rms[i] = std::sqrt(acc.ndo_sq[i] / n);
+  sum.saturation_fraction = double(acc.saturated) / double(std::max<std::uint64_t>(acc.total, 1));
+  sum.settling_time_s = acc.last_unsettled_t + period >= cfg.duration_s ? -1 : acc.last_unsettled_t + period;
+  if (sum.diverged) sum.settling_time_s = -1;
+  for (double v : sum.pos_rms) sum.finite = sum.finite && std::isfinite(v);
+  return sum;
+}
+
+}  // namespace
+
+SilSummary run_sil(const SilConfig& cfg, const SampleSink& sink) {
+  return cfg.double_scalar ? run_typed<double>(cfg, sink) : run_typed<float>(cfg, sink);
+}
+
+}  // namespace qc::sim
