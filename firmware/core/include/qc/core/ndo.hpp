@@ -1,9 +1,12 @@
 // Nonlinear disturbance observer, Eq.(3), for three channels of xdot2 = f(X2) + U + d.
 //
-// Discretisation: with w = L X2 + f(X2) + U held over one period h (zero-order hold),
-// Zdot = -L Z - L w is linear and is integrated exactly:
-//   Z(k) = exp(-L h) Z(k-1) - (1 - exp(-L h)) w(k-1).
-// exp(-L h) is computed once when the period is set, so the step has no transcendental call.
+// Eq.(3) gives d_hat = Z + L X2 with d_hat' = -L d_hat + L (X2' - f - U) (Eq.(5), corrected).
+// Discretisation over one period h, exact for X2 linear in t and U held (zero-order hold), f
+// by the trapezoid rule:
+//   d_hat(k) = a d_hat(k-1) + (1 - a) [ (X2(k) - X2(k-1))/h - (f(k-1) + f(k))/2 - U(k-1) ],
+//   a = exp(-L h), computed once when the period is set (no transcendental call per step).
+// Forward Euler, or holding L X2 constant over the period, leaves a bias ~ L h X2'/2 that this
+// form removes (tests/unit/test_ndo.cpp measures both). Z = d_hat - L X2 is kept for reference.
 #pragma once
 #include <cmath>
 
@@ -20,11 +23,13 @@ template <class T> struct NdoParams {
 template <class T> struct NdoCoeffs {
   Vec3<T> gain;
   Vec3<T> decay;  // exp(-L h)
+  T rate;         // 1/h
   T estimate_limit;
 };
 
 template <class T> struct NdoState {
-  Vec3<T> z = Vec3<T>::Zero();
+  Vec3<T> d_hat = Vec3<T>::Zero();
+  Vec3<T> z = Vec3<T>::Zero();  // Eq.(3)'s observer state, d_hat - L X2
   Vec3<T> x2_prev = Vec3<T>::Zero();  // X2 and f(X2) at the start of the period just ended
   Vec3<T> f_prev = Vec3<T>::Zero();
   bool started = false;
@@ -34,33 +39,34 @@ template <class T> NdoCoeffs<T> ndo_discretise(const NdoParams<T>& p, T period_s
   NdoCoeffs<T> c;
   c.gain = p.gain;
   for (int i = 0; i < 3; ++i) c.decay(i) = std::exp(-p.gain(i) * period_s);
+  c.rate = T(1) / period_s;
   c.estimate_limit = p.estimate_limit;
   return c;
 }
 
-// Eq.(3): advance Z over the period just ended (input w = L X2 + f + U of that period, U the
-// input actually applied), then d_hat = Z + L X2 at the new sample. On the first call Z starts at
-// -L X2 (d_hat = 0). d_hat is bounded; when the bound clips, Z is moved with it (no wind-up).
+// Eq.(3) over the period just ended (U: the input actually applied during it), evaluated at
+// the new sample X2(k). The first call starts at d_hat = 0. d_hat is bounded per channel; the
+// bound acts on the state itself, so the estimate cannot wind up beyond it.
 template <class T>
 Vec3<T> ndo_update(const NdoCoeffs<T>& c, NdoState<T>& st, const Vec3<T>& x2, const Vec3<T>& f,
                    const Vec3<T>& u_applied_last) {
   if (st.started) {
-    const Vec3<T> w = c.gain.cwiseProduct(st.x2_prev) + st.f_prev + u_applied_last;
-    st.z = c.decay.cwiseProduct(st.z) - (Vec3<T>::Ones() - c.decay).cwiseProduct(w);
+    const Vec3<T> x2dot = (x2 - st.x2_prev) * c.rate;
+    const Vec3<T> innovation = x2dot - T(0.5) * (st.f_prev + f) - u_applied_last;
+    st.d_hat = c.decay.cwiseProduct(st.d_hat) + (Vec3<T>::Ones() - c.decay).cwiseProduct(innovation);
   } else {
-    st.z = -c.gain.cwiseProduct(x2);
+    st.d_hat.setZero();
     st.started = true;
   }
+  for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_clamp(st.d_hat(i), c.estimate_limit);
   st.x2_prev = x2;
   st.f_prev = f;
-  Vec3<T> d_hat;
   for (int i = 0; i < 3; ++i) {
-    const T raw = st.z(i) + c.gain(i) * x2(i);
-    d_hat(i) = finite_clamp(raw, c.estimate_limit);
-    if (d_hat(i) != raw) st.z(i) = d_hat(i) - c.gain(i) * x2(i);
-    if (!std::isfinite(st.z(i))) st.z(i) = T(0);
+    if (!std::isfinite(x2(i))) st.x2_prev(i) = T(0);
+    if (!std::isfinite(f(i))) st.f_prev(i) = T(0);
   }
-  return d_hat;
+  st.z = st.d_hat - c.gain.cwiseProduct(st.x2_prev);
+  return st.d_hat;
 }
 
 }  // namespace qc

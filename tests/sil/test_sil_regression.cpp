@@ -1,0 +1,126 @@
+// SIL regression for scenarios 1-3 with both parameter sets. Where each threshold comes from:
+//  * kFlightRmsLimit = 0.05 m: issue #2's acceptance target (scenario 2, flight, rotors, default
+//    rates, t in [5, 20] s), applied to all three scenarios. Measured at commit time with
+//    `sim_host --scenario N --params flight`: 0.0057/0.0098/0.0110 m worst axis for N = 1/2/3.
+//  * kPaperRmsLimit = 0.02 m: "tracking" for the paper set at 20 kHz, ideal actuators. Measured:
+//    0.0015/0.0032/0.0038 m worst axis (`sim_host --scenario N --params paper`); the limit is ~5x
+//    the worst, because the paper set chatters (|U1| ~ 1e3 rad/s^2 at 20 kHz) and its exact path
+//    is sensitive to rounding (float vs double, compiler, sanitizer builds).
+//  * NDO: Theorem 1 gives an ultimate bound |d_dot|max / L on the estimation error (seed-notes 1),
+//    so the RMS over the window must be below it: 2.5/15, 0.1/15, 0.1/15, 0.75/15, 0.75/15 and
+//    (d6 constant) 0.01. Measured RMS (scenario 2, flight): 0.120, 0.0032, 0.0032, 0.0385, 0.0385, 1e-4.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "qc/sim/output.hpp"
+#include "qc/sim/sil.hpp"
+
+namespace {
+using qc::sim::ActuatorMode;
+using qc::sim::SilConfig;
+using qc::sim::SilSummary;
+
+constexpr double kFlightRmsLimit = 0.05;
+constexpr double kPaperRmsLimit = 0.02;
+
+SilConfig config(int scenario, const char* params) {
+  SilConfig c;
+  c.scenario = scenario;
+  c.params = params;
+  c.actuators = std::string(params) == "paper" ? ActuatorMode::Ideal : ActuatorMode::Rotors;
+  c.duration_s = 20;
+  c.metric_window_s = {5, 20};
+  c.seed = 1;
+  return c;
+}
+
+void expect_tracking(const SilSummary& s, double limit) {
+  ASSERT_TRUE(s.finite);
+  ASSERT_FALSE(s.diverged) << "diverged at " << s.diverged_at_s;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(s.pos_rms[i], limit) << "axis " << i;
+    EXPECT_TRUE(std::isfinite(s.att_rms[i]));
+  }
+  EXPECT_GE(s.settling_time_s, 0.0) << "never settled within 0.1 m";
+}
+
+void expect_ndo_within_theorem1_bound(const SilSummary& s) {
+  const double bound[6] = {2.5 / 15, 0.1 / 15, 0.1 / 15, 0.75 / 15, 0.75 / 15, 0.01};
+  for (int i = 0; i < 6; ++i) EXPECT_LT(s.ndo_rms[i], bound[i]) << "d" << i + 1;
+}
+}  // namespace
+
+class FlightSil : public ::testing::TestWithParam<int> {};
+TEST_P(FlightSil, TracksWithinTarget) {
+  const SilSummary s = qc::sim::run_sil(config(GetParam(), "flight"));
+  expect_tracking(s, kFlightRmsLimit);
+  EXPECT_DOUBLE_EQ(s.rate_inner_hz, 1000);
+  EXPECT_DOUBLE_EQ(s.rate_outer_hz, 250);
+  if (GetParam() == 2) expect_ndo_within_theorem1_bound(s);
+}
+INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSil, ::testing::Values(1, 2, 3));
+
+class PaperSil : public ::testing::TestWithParam<int> {};
+TEST_P(PaperSil, TracksAt20kHzIdealActuators) {
+  const SilSummary s = qc::sim::run_sil(config(GetParam(), "paper"));
+  expect_tracking(s, kPaperRmsLimit);
+  EXPECT_DOUBLE_EQ(s.rate_inner_hz, 20000);
+  if (GetParam() == 2) expect_ndo_within_theorem1_bound(s);
+}
+INSTANTIATE_TEST_SUITE_P(Scenarios, PaperSil, ::testing::Values(1, 2, 3));
+
+// seed-notes 2.2: the paper's attitude gains need a 10-20 kHz loop. At 1 kHz the SIL must see
+// the divergence and report it (this is the test that the divergence detector can fire).
+TEST(PaperSil, DivergesAt1kHzAndSaysSo) {
+  SilConfig c = config(2, "paper");
+  c.rate_inner_hz = 1000;
+  c.rate_outer_hz = 1000;
+  const SilSummary s = qc::sim::run_sil(c);
+  EXPECT_TRUE(s.diverged);
+  EXPECT_LT(s.diverged_at_s, 20.0);
+  EXPECT_NE(qc::sim::summary_line(c, s).find("finite=NO"), std::string::npos);
+}
+
+// The double-precision core is the reference: the float core that flies must agree with it.
+TEST(FlightSil, FloatCoreMatchesDoubleReference) {
+  SilConfig c = config(2, "flight");
+  c.duration_s = 10;
+  double max_diff = 0;
+  std::vector<std::array<double, 3>> ref;
+  c.double_scalar = true;
+  qc::sim::run_sil(c, [&](const qc::sim::SilSample& s) { ref.push_back(s.x.pos); });
+  c.double_scalar = false;
+  std::size_t k = 0;
+  qc::sim::run_sil(c, [&](const qc::sim::SilSample& s) {
+    for (int i = 0; i < 3; ++i) max_diff = std::fmax(max_diff, std::fabs(s.x.pos[i] - ref.at(k)[i]));
+    ++k;
+  });
+  ASSERT_EQ(k, ref.size());
+  std::printf("float vs double core: max position difference %.3g m over 10 s\n", max_diff);
+  // Measured 1.3e-6 m (printed above). 1e-4 m leaves ~80x for other compilers and sanitizer
+  // builds; float quantises z (up to 30 m here) at ~2e-6 m, so agreement cannot be much tighter.
+  EXPECT_LT(max_diff, 1e-4);
+  EXPECT_GT(max_diff, 0.0) << "both runs used the same scalar: the test compares nothing";
+}
+
+TEST(Sil, SameSeedSameResultOtherSeedOtherResult) {
+  SilConfig c = config(3, "flight");
+  c.duration_s = 6;
+  const std::string a = qc::sim::summary_json(c, qc::sim::run_sil(c));
+  const std::string b = qc::sim::summary_json(c, qc::sim::run_sil(c));
+  EXPECT_EQ(a, b);
+  SilConfig d = c;
+  d.seed = 2;
+  const std::string e = qc::sim::summary_json(c, qc::sim::run_sil(d));
+  EXPECT_NE(a, e);
+}
+
+TEST(Sil, RejectsUnusableRates) {
+  SilConfig c = config(2, "flight");
+  c.rate_outer_hz = 300;  // does not divide 1000
+  EXPECT_THROW(qc::sim::run_sil(c), std::invalid_argument);
+  c.rate_outer_hz = 2000;  // above the inner rate
+  EXPECT_THROW(qc::sim::run_sil(c), std::invalid_argument);
+}

@@ -1,0 +1,74 @@
+// Eq.(11), (13)-(15): sliding surface, the law's closed-loop sdot = R(s), and the edot = 0 guard.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "qc/core/attitude_nftsmc.hpp"
+
+namespace {
+using qc::Vec3;
+const Vec3<double> kZ = Vec3<double>::Zero();
+const Vec3<float> kZf = Vec3<float>::Zero();
+const qc::AttitudeNftsmcParams<double> kPaper{};
+// The paper gains without the output bound, for identities of the unbounded law.
+qc::AttitudeNftsmcParams<double> unbounded() {
+  qc::AttitudeNftsmcParams<double> p;
+  p.output_limit = 1e12;
+  return p;
+}
+}  // namespace
+
+TEST(AttitudeNftsmc, SlidingSurfaceEq11) {
+  EXPECT_DOUBLE_EQ(qc::attitude_sliding_surface(0.2, -3.0, 1e-4, 1.1), 0.2 - 1e-4 * std::pow(3.0, 1.1));
+  EXPECT_DOUBLE_EQ(qc::attitude_sliding_surface(-0.5, 0.0, 1e-4, 1.1), -0.5);
+}
+
+// Away from the guard, Eq.(13) makes sdot = edot + lambda gamma |edot|^(gamma-1) eddot equal
+// R(s) - lambda gamma |edot|^(gamma-1) rho s when d_hat = d (the paper's design intent).
+TEST(AttitudeNftsmc, ClosedLoopSdotIsReachingLaw) {
+  const double lambda = kPaper.lambda(0), g = kPaper.gamma, rho = kPaper.rho(0);
+  for (double edot : {-2.0, -0.3, 0.05, 0.7, 4.0}) {
+    for (double e : {-0.8, 0.1, 0.6}) {
+      const double s = qc::attitude_sliding_surface(e, edot, lambda, g);
+      const double drift = 0.37, ref_acc = -0.2, d = 1.3;
+      const double u = qc::attitude_control_channel(unbounded(), lambda, rho, s, edot, drift, ref_acc, d);
+      const double eddot = drift + u + d - ref_acc;  // Eq.(2) with the error definition
+      const double fac = lambda * g * std::pow(std::fabs(edot), g - 1);
+      const double sdot = edot + fac * eddot;
+      const double expect = qc::reaching_law(kPaper.reach, s) - fac * rho * s;
+      EXPECT_NEAR(sdot, expect, 1e-9 * (1 + std::fabs(expect))) << "e=" << e << " edot=" << edot;
+    }
+  }
+}
+
+TEST(AttitudeNftsmc, FiniteAtEdotZeroWithSNonZero) {
+  for (double e : {-1.0471975511965976, -1e-3, 1e-3, 0.5}) {
+    const double u = qc::attitude_control_channel(kPaper, 1e-4, 5.0, e, 0.0, 0.0, 0.0, 0.0);
+    EXPECT_TRUE(std::isfinite(u));
+    EXPECT_LE(std::fabs(u), kPaper.output_limit);
+    EXPECT_EQ(qc::sgn(u), -qc::sgn(e)) << "the guarded law still drives s towards 0";
+  }
+}
+
+TEST(AttitudeNftsmc, GuardIsTheOnlyChangeAboveTheFloor) {
+  // For |edot| >= edot_floor the guarded law is Eq.(13) exactly.
+  const double lambda = 1e-2, g = kPaper.gamma, rho = 5, edot = 0.02, s = 0.3;
+  const double printed = (qc::reaching_law(kPaper.reach, s) - edot) * std::pow(edot, 1 - g) / (lambda * g) - rho * s;
+  EXPECT_NEAR(qc::attitude_control_channel(kPaper, lambda, rho, s, edot, 0.0, 0.0, 0.0), printed, 1e-9);
+}
+
+TEST(AttitudeNftsmc, YawErrorIsWrapped) {
+  qc::AttitudeReference<double> ref;
+  ref.angle = Vec3<double>(0, 0, 3.1);
+  const auto out = qc::attitude_nftsmc(kPaper, Vec3<double>(0, 0, -3.1), kZ, ref,
+                                       kZ, kZ);
+  EXPECT_NEAR(out.e(2), 2 * 3.141592653589793 - 6.2, 1e-12);
+}
+
+TEST(AttitudeNftsmc, OutputLimitFlagged) {
+  qc::AttitudeReference<double> ref;
+  const auto out = qc::attitude_nftsmc(kPaper, Vec3<double>(0.5, 0, 0), kZ, ref,
+                                       kZ, kZ);
+  EXPECT_TRUE(out.limited);  // 1/(lambda gamma) * floor^(-0.1) * R(0.5) > 1e4
+  EXPECT_DOUBLE_EQ(std::fabs(out.u(0)), kPaper.output_limit);
+}

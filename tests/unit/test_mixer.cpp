@@ -1,0 +1,86 @@
+// Mixer: exact round trip U <-> rotor speeds inside the limits; desaturation priority
+// roll/pitch > yaw > thrust with the flags reported.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "qc/core/mixer.hpp"
+#include "qc/core/params.hpp"
+
+namespace {
+using qc::Vec4;
+const auto kAf = qc::luukkonen_airframe<double>();
+const auto kMix = qc::mixer_coefficients(kAf);
+const double kHoverU4 = 9.81;
+
+void expect_in_limits(const qc::MixerOutput<double>& m) {
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GE(m.rotor_speed(i), kAf.rotor_min - 1e-9);
+    EXPECT_LE(m.rotor_speed(i), kAf.rotor_max + 1e-9);
+  }
+}
+}  // namespace
+
+TEST(Mixer, RoundTripInsideLimits) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> w(150, 950);
+  for (int k = 0; k < 1000; ++k) {
+    const Vec4<double> speeds(w(rng), w(rng), w(rng), w(rng));
+    const Vec4<double> u = qc::rotor_squares_to_u(kMix, Vec4<double>(speeds.cwiseProduct(speeds)));
+    const auto m = qc::mix(kMix, u);
+    EXPECT_FALSE(m.saturation.any());
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(m.rotor_speed(i), speeds(i), 1e-6);
+    EXPECT_NEAR((m.u_achieved - u).norm(), 0.0, 1e-6 * u.norm());
+  }
+}
+
+TEST(Mixer, CorrectedUDefinitions) {
+  // Only rotor 4 faster: +roll, +yaw, no pitch (U1 = l k (W4^2 - W2^2)/Ix, U3 = tau(...)/Iz).
+  const Vec4<double> n(4e5, 4e5, 4e5, 5e5);
+  const Vec4<double> u = qc::rotor_squares_to_u(kMix, n);
+  EXPECT_NEAR(u(0), kAf.arm * kAf.kappa * 1e5 / kAf.Ix, 1e-9);
+  EXPECT_DOUBLE_EQ(u(1), 0.0);
+  EXPECT_NEAR(u(2), kAf.tau * 1e5 / kAf.Iz, 1e-12);
+  EXPECT_NEAR(u(3), kAf.kappa * 17e5 / kAf.mass, 1e-9);  // no arm length in U4 (erratum)
+}
+
+TEST(Mixer, RollPitchKeptYawGivesWay) {
+  // Hover thrust, large yaw, moderate roll: roll must be met exactly, yaw reduced.
+  const Vec4<double> u(40, 0, 60, kHoverU4);
+  const auto m = qc::mix(kMix, u);
+  expect_in_limits(m);
+  EXPECT_TRUE(m.saturation.yaw);
+  EXPECT_FALSE(m.saturation.roll_pitch);
+  EXPECT_NEAR(m.u_achieved(0), 40, 1e-6);
+  EXPECT_GT(m.u_achieved(2), 0.0);
+  EXPECT_LT(m.u_achieved(2), 60.0);
+}
+
+TEST(Mixer, RollPitchScaledWhenBeyondRange) {
+  const Vec4<double> u(1e4, -1e4, 5, kHoverU4);
+  const auto m = qc::mix(kMix, u);
+  expect_in_limits(m);
+  EXPECT_TRUE(m.saturation.roll_pitch);
+  EXPECT_NEAR(m.u_achieved(0) / m.u_achieved(1), -1.0, 1e-9);  // direction kept
+  EXPECT_NEAR(m.u_achieved(2), 0.0, 1e-9);                      // yaw dropped
+}
+
+TEST(Mixer, ThrustGivesWayLast) {
+  const auto hi = qc::mix(kMix, Vec4<double>(20, 10, 1, 200));
+  expect_in_limits(hi);
+  EXPECT_TRUE(hi.saturation.thrust_high);
+  EXPECT_NEAR(hi.u_achieved(0), 20, 1e-6);
+  EXPECT_NEAR(hi.u_achieved(1), 10, 1e-6);
+  EXPECT_NEAR(hi.u_achieved(2), 1, 1e-6);
+  const auto lo = qc::mix(kMix, Vec4<double>(20, 10, 1, 0));
+  expect_in_limits(lo);
+  EXPECT_TRUE(lo.saturation.thrust_low);
+  EXPECT_NEAR(lo.u_achieved(0), 20, 1e-6);
+}
+
+TEST(Mixer, NonFiniteCommandGivesBoundedSpeeds) {
+  const auto m = qc::mix(kMix, Vec4<double>(NAN, INFINITY, -INFINITY, NAN));
+  expect_in_limits(m);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(std::isfinite(m.rotor_speed(i)));
+}

@@ -1,0 +1,118 @@
+// Eq.(3): the NDO converges to a constant disturbance and tracks a sinusoid within the
+// ultimate bound |d_dot|/L of Theorem 1 (seed-notes Sec. 1: UUB, not asymptotic).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "qc/core/ndo.hpp"
+
+namespace {
+using qc::Vec3;
+const Vec3<float> kZero = Vec3<float>::Zero();
+const Vec3<double> kZeroD = Vec3<double>::Zero();
+
+// Exact simulation of xdot2 = f + u + d over a period with u, d held: x2 advances by h (f+u+d).
+// f = -a x2 is integrated with its exact exponential so the test plant is not the observer's error.
+struct Channel {
+  double x2 = 0.3, a = 0.5;
+  void step(double u, double d, double h) {
+    const double k = std::exp(-a * h), forced = (u + d) / a;
+    x2 = forced + (x2 - forced) * k;
+  }
+};
+
+template <class Dist> double max_error_after(const Dist& dist, double L, double h, double t_settle, double t_end) {
+  qc::NdoParams<double> p;
+  p.gain = Vec3<double>::Constant(L);
+  const auto c = qc::ndo_discretise(p, h);
+  qc::NdoState<double> st;
+  Channel ch;
+  double worst = 0, u_last = 0;
+  for (int k = 0; k * h < t_end; ++k) {
+    const double t = k * h;
+    const Vec3<double> x2(ch.x2, ch.x2, ch.x2);
+    const Vec3<double> f = -ch.a * x2;
+    const Vec3<double> d_hat = qc::ndo_update(c, st, x2, f, Vec3<double>(Vec3<double>::Constant(u_last)));
+    // d enters over [t-h, t]: compare with its average there (what a sampled observer sees).
+    if (t >= t_settle) worst = std::fmax(worst, std::fabs(d_hat(0) - dist(t - 0.5 * h)));
+    const double u = std::sin(3 * t);  // any known input
+    ch.step(u, dist(t + 0.5 * h), h);
+    u_last = u;
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(Ndo, ConvergesToConstantDisturbance) {
+  const double err = max_error_after([](double) { return 1.7; }, 15, 1e-3, 1.0, 3.0);
+  // Transient left after 1 s: 1.7 exp(-15) = 5e-7; discretisation residual O(L h^2 X2''): ~1e-7.
+  EXPECT_LT(err, 1e-6);
+}
+
+// The discretisation matters: Eq.(3)'s Z-form with w = L X2 + f + U held over the period (the
+// "obvious" ZOH) is biased by about (L - a) h X2'/2 on the same test signal.
+TEST(Ndo, HeldX2DiscretisationIsBiasedOursIsNot) {
+  const double L = 15, h = 1e-3, d = 1.7;
+  Channel ch;
+  double z = -L * ch.x2, worst_held = 0, u_last = 0, x2_prev = ch.x2;
+  for (int k = 1; k * h < 3.0; ++k) {
+    const double u = std::sin(3 * (k - 1) * h);
+    ch.step(u, d, h);
+    const double w = L * x2_prev - ch.a * x2_prev + u;
+    z = std::exp(-L * h) * z - (1 - std::exp(-L * h)) * w;
+    if (k * h >= 1.0) worst_held = std::fmax(worst_held, std::fabs(z + L * ch.x2 - d));
+    x2_prev = ch.x2;
+    u_last = u;
+  }
+  (void)u_last;
+  const double ours = max_error_after([&](double) { return d; }, L, h, 1.0, 3.0);
+  EXPECT_GT(worst_held, 1e-3);
+  EXPECT_LT(ours, 1e-3 * worst_held);
+}
+
+TEST(Ndo, TracksSinusoidWithinDdotOverLBound) {
+  const double amp = 2.5, w = 1.0, L = 15;  // scenario 2's d1 = 2.5 sin t, Sec. 4.1's L
+  const double err = max_error_after([&](double t) { return amp * std::sin(w * t); }, L, 1e-3, 1.0, 10.0);
+  const double bound = amp * w / L;  // |d_dot|max / L = 0.167 (seed-notes Sec. 1)
+  EXPECT_LT(err, bound);
+  EXPECT_GT(err, 0.3 * bound);  // it is a lag, not exact tracking: the test sees the real error
+}
+
+TEST(Ndo, StartsAtZeroEstimate) {
+  const auto c = qc::ndo_discretise(qc::NdoParams<float>{}, 1e-3f);
+  qc::NdoState<float> st;
+  const auto d = qc::ndo_update(c, st, Vec3<float>(4, -2, 1), kZero, kZero);
+  EXPECT_EQ(d, Vec3<float>::Zero());
+}
+
+TEST(Ndo, EstimateBoundedAndNoWindUp) {
+  qc::NdoParams<double> p;
+  p.estimate_limit = 2.0;
+  const auto c = qc::ndo_discretise(p, 1e-3);
+  qc::NdoState<double> st;
+  Channel ch;
+  Vec3<double> d_hat;
+  for (int k = 0; k < 2000; ++k) {  // true disturbance 10, far above the bound
+    const Vec3<double> x2 = Vec3<double>::Constant(ch.x2);
+    d_hat = qc::ndo_update(c, st, x2, Vec3<double>(-ch.a * x2), kZeroD);
+    EXPECT_LE(std::fabs(d_hat(0)), 2.0);
+    ch.step(0, 10, 1e-3);
+  }
+  EXPECT_DOUBLE_EQ(d_hat(0), 2.0);
+  // The disturbance drops to 0: without wind-up the estimate leaves the bound at once.
+  for (int k = 0; k < 100; ++k) {
+    const Vec3<double> x2 = Vec3<double>::Constant(ch.x2);
+    d_hat = qc::ndo_update(c, st, x2, Vec3<double>(-ch.a * x2), kZeroD);
+    ch.step(0, 0, 1e-3);
+  }
+  EXPECT_LT(d_hat(0), 2.0 * std::exp(-15 * 0.09));
+}
+
+TEST(Ndo, NonFiniteInputGivesFiniteEstimate) {
+  const auto c = qc::ndo_discretise(qc::NdoParams<float>{}, 1e-3f);
+  qc::NdoState<float> st;
+  const float nan = std::nanf("");
+  qc::ndo_update(c, st, kZero, kZero, kZero);
+  const auto d = qc::ndo_update(c, st, Vec3<float>(nan, INFINITY, 1), kZero, Vec3<float>(nan, 0, 0));
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(d(i)));
+}

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs every Debian package the project needs (Debian 12). Root, or sudo if available.
+set -euo pipefail
+pkgs=(build-essential cmake git libeigen3-dev libgtest-dev libbenchmark-dev
+      python3 python3-matplotlib python3-numpy
+      gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi
+      qemu-system-arm python3-unicorn clang clang-tidy cppcheck)
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${pkgs[@]}"
