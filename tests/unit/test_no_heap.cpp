@@ -29,7 +29,7 @@ void* __wrap_realloc(void* p, std::size_t n) { note(); return __real_realloc(p, 
 
 void* operator new(std::size_t n) {
   note();
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  if (void* p = __real_malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) { return operator new(n); }
@@ -54,15 +54,23 @@ class StillHal final : public qc::hal::Hal {
 };
 }  // namespace
 
+void* volatile g_sink;  // keeps the compiler from eliding the probe allocations
+
 TEST(NoHeap, CountingWorks) {
   g_allocs = 0;
   g_counting = true;
   int* p = new int(3);
-  void* q = std::malloc(8);
+  g_sink = p;
   g_counting = false;
+  EXPECT_EQ(g_allocs.load(), 1) << "operator new is not counted: the next test would prove nothing";
   delete p;
+  g_allocs = 0;
+  g_counting = true;
+  void* q = std::malloc(8);
+  g_sink = q;
+  g_counting = false;
+  EXPECT_EQ(g_allocs.load(), 1) << "malloc is not counted: the next test would prove nothing";
   std::free(q);
-  EXPECT_EQ(g_allocs.load(), 2) << "the counters must see both routes, or the next test proves nothing";
 }
 
 TEST(NoHeap, ControlTaskTicksWithoutAllocating) {
