@@ -1,0 +1,97 @@
+// Accuracy bounds of the fast kernels over their stated domains, against double-precision libm
+// (the bounds are the ones in fast_math.hpp's header comment).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "qc/core/fast_math.hpp"
+
+namespace f = qc::fast;
+
+namespace {
+template <class Gen, class Check> void sweep(int n, Gen gen, Check check) {
+  std::mt19937 rng(11);
+  for (int i = 0; i < n; ++i) check(gen(rng, i, n));
+}
+}  // namespace
+
+TEST(FastMath, Log2) {
+  double worst = 0;
+  sweep(200000, [](auto& rng, int, int) { return float(std::exp2(std::uniform_real_distribution<double>(-120, 120)(rng))); },
+        [&](float x) {
+          const double ref = std::log2(double(x));
+          worst = std::fmax(worst, std::fabs(double(f::fast_log2(x)) - ref) / (2e-7 + 6e-8 * std::fabs(ref)));
+        });
+  EXPECT_LT(worst, 1.0) << "worst error / bound " << worst;
+}
+
+TEST(FastMath, Exp2) {
+  double worst = 0;
+  sweep(200000, [](auto&, int i, int n) { return float(-126.0 + 253.0 * i / n); },
+        [&](float y) { worst = std::fmax(worst, std::fabs(double(f::fast_exp2(y)) / std::exp2(double(y)) - 1)); });
+  EXPECT_LT(worst, 3e-7) << worst;
+  EXPECT_EQ(f::fast_exp2(-1000.0f), f::fast_exp2(-126.0f));  // clamped, not denormal/zero garbage
+}
+
+TEST(FastMath, PowOverTheLawsRanges) {
+  // Bases 1e-6..1e3 (|edot|, |s|, |eps|) with exponents -2..5 (1-gamma, gamma, alpha, beta, p, q...).
+  double worst_excess = 0;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> lb(-6, 3), ex(-2, 5);
+  for (int i = 0; i < 200000; ++i) {
+    const float x = float(std::pow(10.0, lb(rng))), r = float(ex(rng));
+    const double ref = std::pow(double(x), double(r));
+    const double rel = std::fabs(double(f::fast_pow(x, r)) / ref - 1);
+    const double bound = 2e-6 + 2e-7 * std::fabs(double(r) * std::log2(double(x)));
+    worst_excess = std::fmax(worst_excess, rel / bound);
+  }
+  EXPECT_LT(worst_excess, 1.0) << worst_excess;
+  EXPECT_EQ(f::fast_pow(0.0f, 1.1f), 0.0f);
+  EXPECT_EQ(f::fast_pow(NAN, 1.1f), 0.0f);
+}
+
+TEST(FastMath, Exp) {
+  double worst = 0;
+  sweep(200000, [](auto&, int i, int n) { return float(-87.0 + 175.0 * i / n); },
+        [&](float x) {
+          const double rel = std::fabs(double(f::fast_exp(x)) / std::exp(double(x)) - 1);
+          worst = std::fmax(worst, rel / (3e-7 + 7e-8 * std::fabs(double(x))));
+        });
+  EXPECT_LT(worst, 1.0) << "worst error / bound " << worst;
+}
+
+TEST(FastMath, Atan2AllQuadrants) {
+  double worst = 0;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ang(-3.14159, 3.14159), lr(-8, 8);
+  for (int i = 0; i < 200000; ++i) {
+    const double a = ang(rng), r = std::pow(10.0, lr(rng));
+    const float y = float(r * std::sin(a)), x = float(r * std::cos(a));
+    worst = std::fmax(worst, std::fabs(double(f::fast_atan2(y, x)) - std::atan2(double(y), double(x))));
+  }
+  EXPECT_LT(worst, 4e-7) << worst;
+  EXPECT_EQ(f::fast_atan2(0.0f, 0.0f), 0.0f);
+}
+
+TEST(FastMath, Asin) {
+  double worst = 0;
+  sweep(200001, [](auto&, int i, int n) { return float(-1.0 + 2.0 * i / (n - 1)); },
+        [&](float x) { worst = std::fmax(worst, std::fabs(double(f::fast_asin(x)) - std::asin(double(x)))); });
+  EXPECT_LT(worst, 1e-6) << worst;
+  EXPECT_NEAR(f::fast_asin(2.0f), 1.5707963f, 1e-6f);
+  EXPECT_EQ(f::fast_asin(NAN), 0.0f);
+}
+
+TEST(FastMath, SinCos) {
+  double worst = 0;
+  sweep(200000, [](auto&, int i, int n) { return float(-6.2832 + 12.5664 * i / n); }, [&](float a) {
+    float s, c;
+    f::fast_sincos(a, s, c);
+    worst = std::fmax(worst, std::fmax(std::fabs(double(s) - std::sin(double(a))), std::fabs(double(c) - std::cos(double(a)))));
+  });
+  EXPECT_LT(worst, 5e-7) << worst;
+  float s, c;
+  f::fast_sincos(INFINITY, s, c);
+  EXPECT_TRUE(std::isfinite(s) && std::isfinite(c));
+}
