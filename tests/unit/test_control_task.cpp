@@ -86,17 +86,103 @@ TEST(ControlTask, NanImuIsRejectedHeldThenFailsafe) {
   EXPECT_EQ(f.task.mode(), qc::app::FlightMode::Failsafe);
 }
 
-TEST(ControlTask, SilentOrBadPoseFailsafe) {
+TEST(ControlTask, SilentOrBadPoseDescendsThenStops) {
   for (auto feed : {ScriptedHal::Feed::Silent, ScriptedHal::Feed::NaN}) {
     Fixture f;
     f.run(10);
     f.hal.pose = feed;
-    f.run(21);
-    EXPECT_EQ(f.task.mode(), qc::app::FlightMode::Failsafe);
+    f.run(20);
+    EXPECT_EQ(f.task.mode(), qc::app::FlightMode::Armed);
+    f.run(1);
+    EXPECT_EQ(f.task.mode(), qc::app::FlightMode::Descend);
+    EXPECT_EQ(f.task.stats().failsafe_tick, 30u);
     EXPECT_EQ(f.task.stats().pose_faults, feed == ScriptedHal::Feed::NaN ? 21u : 0u);
-    EXPECT_GE(f.task.stats().stale_ticks, 21u);
+    f.run(5);
+    // Level attitude, fixed thrust 0.95 g, motors still driven.
+    const auto& th = f.task.controller().state().outer.thrust;
+    EXPECT_EQ(th.phi_d, 0.0f);
+    EXPECT_EQ(th.theta_d, 0.0f);
+    EXPECT_FLOAT_EQ(th.u4, 0.95f * 9.81f);
+    EXPECT_TRUE(f.hal.last.armed);
     expect_finite_command(f.hal.last);
+    f.hal.pose = ScriptedHal::Feed::Good;  // a returning feed does not resume the mission
+    f.run(100);
+    EXPECT_EQ(f.task.mode(), qc::app::FlightMode::Descend);
   }
+}
+
+TEST(ControlTask, DescendTimesOutToMotorsOff) {
+  ScriptedHal hal;
+  qc::app::TaskConfig cfg = Fixture::make_cfg();
+  cfg.failsafe.descend_max_ticks = 200;
+  qc::app::ControlTask<float> t(hal, qc::flight_params<float>(), cfg);
+  t.arm();
+  for (int k = 0; k < 10; ++k) t.tick();
+  hal.pose = ScriptedHal::Feed::Silent;
+  for (int k = 0; k < 21 + 200; ++k) t.tick();
+  EXPECT_EQ(t.mode(), qc::app::FlightMode::Descend);
+  t.tick();
+  EXPECT_EQ(t.mode(), qc::app::FlightMode::Failsafe);
+  EXPECT_FALSE(hal.last.armed);
+}
+
+TEST(ControlTask, FrozenGyroIsAFault) {
+  // ScriptedHal repeats gyro = 0 exactly: after frozen_imu_ticks it is treated as stuck.
+  ScriptedHal hal;
+  qc::app::TaskConfig cfg = Fixture::make_cfg();
+  cfg.frozen_imu_ticks = 30;
+  qc::app::ControlTask<float> t(hal, qc::flight_params<float>(), cfg);
+  t.arm();
+  for (int k = 0; k < 30 + 20; ++k) t.tick();
+  EXPECT_EQ(t.mode(), qc::app::FlightMode::Armed);
+  t.tick();
+  EXPECT_EQ(t.mode(), qc::app::FlightMode::Failsafe);
+  EXPECT_GT(t.stats().frozen_imu, 0u);
+}
+
+TEST(ControlTask, PoseJumpRejectedByTheGate) {
+  class JumpHal final : public qc::hal::Hal {
+   public:
+    int k = 0;
+    std::uint64_t micros() override { return 0; }
+    std::uint32_t cycle_count() override { return 0; }
+    void read_imu(qc::hal::ImuSample& s) override { s.fresh = true; s.gyro[0] = 1e-4f * float(k++); }
+    void read_pose(qc::hal::PoseSample& s) override { s.fresh = true; s.pos[0] = k > 10 ? 5.0f : 0.0f; }
+    void write_actuators(const qc::hal::ActuatorCommand&) override {}
+    void write_telemetry(const qc::hal::TelemetryRecord&) override {}
+    void kick_watchdog() override {}
+  } hal;
+  qc::app::ControlTask<float> t(hal, qc::flight_params<float>(), Fixture::make_cfg());
+  t.arm();
+  for (int i = 0; i < 20; ++i) t.tick();
+  EXPECT_GE(t.stats().pose_faults, 9u);
+  EXPECT_LT(std::fabs(t.estimate().pos(0)), 0.1f) << "the 5 m jump must not enter the estimate";
+}
+
+TEST(ControlTask, LossOfControlStopsMotors) {
+  class TumbleHal final : public qc::hal::Hal {
+   public:
+    float roll = 0;
+    std::uint64_t micros() override { return 0; }
+    std::uint32_t cycle_count() override { return 0; }
+    void read_imu(qc::hal::ImuSample& s) override { s.fresh = true; s.gyro[0] = 3.0f + roll; }
+    void read_pose(qc::hal::PoseSample& s) override { s.fresh = true; s.euler[0] = roll; roll += 0.003f; }
+    void write_actuators(const qc::hal::ActuatorCommand& c) override { last = c; }
+    void write_telemetry(const qc::hal::TelemetryRecord&) override {}
+    void kick_watchdog() override {}
+    qc::hal::ActuatorCommand last{};
+  } hal;
+  qc::app::ControlTask<float> t(hal, qc::flight_params<float>(), Fixture::make_cfg());
+  t.arm();
+  int k = 0;
+  while (t.mode() == qc::app::FlightMode::Armed && k < 1000) {
+    t.tick();
+    ++k;
+  }
+  EXPECT_EQ(t.mode(), qc::app::FlightMode::Failsafe);
+  // roll passes 1.2 rad at tick ~400 (float accumulation decides 400 or 401), then 50 ticks.
+  EXPECT_NEAR(k, 401 + 50, 1);
+  EXPECT_FALSE(hal.last.armed);
 }
 
 TEST(ControlTask, NoSampleEverMeansNoArmedOutput) {

@@ -1,5 +1,7 @@
 #include "qc/app/control_task.hpp"
 
+#include <cmath>
+
 namespace qc::app {
 
 namespace {
@@ -22,6 +24,17 @@ template <class T> void ControlTask<T>::update_estimate() {
   hal::ImuSample imu;
   hal_.read_imu(imu);
   ++imu_age_;
+  if (imu.fresh && cfg_.frozen_imu_ticks > 0) {  // a stuck sensor repeats its bits exactly
+    const bool same = have_last_gyro_ && imu.gyro[0] == last_gyro_[0] && imu.gyro[1] == last_gyro_[1] &&
+                      imu.gyro[2] == last_gyro_[2];
+    frozen_count_ = same ? frozen_count_ + 1 : 0;
+    have_last_gyro_ = true;
+    for (int i = 0; i < 3; ++i) last_gyro_[i] = imu.gyro[i];
+    if (frozen_count_ >= cfg_.frozen_imu_ticks) {
+      imu.fresh = false;
+      ++stats_.frozen_imu;
+    }
+  }
   if (imu.fresh) {
     const Vec3<T> g = vec<T>(imu.gyro);
     if (gyro_plausible(est_, g)) {
@@ -38,7 +51,8 @@ template <class T> void ControlTask<T>::update_estimate() {
   bool pose_ok = false;
   if (pose.fresh) {
     const Vec3<T> p = vec<T>(pose.pos), v = vec<T>(pose.vel), e = vec<T>(pose.euler);
-    if (pose_plausible(est_, p, v, e)) {
+    const bool jump = have_pose_ && !((p - x_.pos).norm() <= T(cfg_.pose_gate_m));
+    if (pose_plausible(est_, p, v, e) && !jump) {
       x_.pos = p;
       x_.vel = v;
       x_.euler = Vec3<T>(e(0), e(1), wrap_pi(e(2)));
@@ -58,18 +72,38 @@ template <class T> void ControlTask<T>::update_estimate() {
   if (imu_age_ > 0 || pose_age_ > 0) ++stats_.stale_ticks;
 }
 
+// Loss of control: tilt or Euler rate beyond the limits for loc_ticks consecutive ticks.
+template <class T> bool ControlTask<T>::loss_of_control() {
+  const bool beyond = std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad) || std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad) ||
+                      !(x_.euler_rate.cwiseAbs().maxCoeff() <= T(cfg_.loc_rate_rad_s));
+  loc_count_ = beyond ? loc_count_ + 1 : 0;
+  return loc_count_ >= cfg_.loc_ticks;
+}
+
 template <class T> void ControlTask<T>::tick() {
   const std::uint32_t c0 = hal_.cycle_count();
   update_estimate();
-  const bool healthy = have_imu_ && have_pose_ && imu_age_ <= cfg_.sample_hold_ticks &&
-                       pose_age_ <= cfg_.sample_hold_ticks;
-  if (mode_ == FlightMode::Armed && !healthy) mode_ = FlightMode::Failsafe;
+  Health h;
+  h.imu_ok = have_imu_ && imu_age_ <= cfg_.sample_hold_ticks;
+  h.pose_ok = have_pose_ && pose_age_ <= cfg_.sample_hold_ticks;
+  h.loss_of_control = loss_of_control();
+  const FlightMode before = fs_.mode;
+  const FlightMode mode = next_mode(cfg_.failsafe, fs_, h);
+  if (mode != before && (mode == FlightMode::Descend || mode == FlightMode::Failsafe) && stats_.failsafe_tick == 0)
+    stats_.failsafe_tick = stats_.ticks;
+  if (mode == FlightMode::Descend && before != FlightMode::Descend) descend_yaw_ = x_.euler(2);
 
-  ref_ = trajectory_at(ctrl_.params().trajectory, time_s());
-  if (stats_.ticks % cfg_.outer_divider == 0) ctrl_.outer_step(x_, ref_);
+  if (mode == FlightMode::Descend) {  // level, yaw held, fixed thrust; the position loop is off
+    ref_ = Reference<T>{};
+    ref_.yaw = descend_yaw_;
+    ctrl_.command_level(T(cfg_.descend_thrust_ratio) * ctrl_.params().airframe.gravity);
+  } else {
+    ref_ = trajectory_at(ctrl_.params().trajectory, time_s());
+    if (stats_.ticks % cfg_.outer_divider == 0) ctrl_.outer_step(x_, ref_);
+  }
   const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_);
 
-  cmd_.armed = mode_ == FlightMode::Armed;
+  cmd_.armed = mode == FlightMode::Armed || mode == FlightMode::Descend;
   for (int i = 0; i < 4; ++i) {
     cmd_.rotor_rad_s[i] = cmd_.armed ? float(in.mixer.rotor_speed(i)) : 0.0f;
     cmd_.u[i] = cmd_.armed ? float(in.u_cmd(i)) : 0.0f;
@@ -108,7 +142,7 @@ template <class T> void ControlTask<T>::publish(const InnerOutput<T>& in, std::u
   rec_.saturation = std::uint8_t(s.roll_pitch | s.yaw << 1 | s.thrust_low << 2 | s.thrust_high << 3 |
                                  out.thrust.uz_floored << 4 | out.thrust.tilt_limited << 5 |
                                  in.law.limited << 6 | out.law.limited << 7);
-  rec_.mode = std::uint8_t(mode_);
+  rec_.mode = std::uint8_t(fs_.mode);
   rec_.sensor_faults = stats_.imu_faults + stats_.pose_faults;
   rec_.cycles = cycles;
   hal_.write_telemetry(rec_);

@@ -5,19 +5,25 @@
 #pragma once
 #include <cstdint>
 
+#include "qc/app/failsafe.hpp"
 #include "qc/core/controller.hpp"
 #include "qc/core/estimator.hpp"
 #include "qc/hal/hal.hpp"
 
 namespace qc::app {
 
-enum class FlightMode : std::uint8_t { Disarmed = 0, Armed = 1, Failsafe = 2 };
-
 struct TaskConfig {
   float inner_rate_hz = 1000;
   std::uint32_t outer_divider = 4;   // outer loop every N inner ticks
   std::uint32_t sample_hold_ticks = 50;  // hold the last good sample this long, then failsafe
   std::uint32_t cycle_budget = 0;    // cycles per tick before an overrun is counted (0: off)
+  std::uint32_t frozen_imu_ticks = 250;  // identical gyro samples this long: sensor stuck (0: off)
+  float pose_gate_m = 1.0f;          // reject a pose this far from the dead-reckoned estimate
+  float loc_tilt_rad = 1.2f;         // loss of control: |phi| or |theta| beyond this ...
+  float loc_rate_rad_s = 25.0f;      // ... or an Euler rate beyond this ...
+  std::uint32_t loc_ticks = 50;      // ... for this many consecutive ticks
+  float descend_thrust_ratio = 0.95f;  // Descend: U4 = ratio * g
+  FailsafeConfig failsafe{};
 };
 
 struct TaskStats {
@@ -27,17 +33,21 @@ struct TaskStats {
   std::uint32_t stale_ticks = 0;  // ticks run on held samples
   std::uint32_t overruns = 0;
   std::uint32_t max_cycles = 0;
+  std::uint32_t frozen_imu = 0;   // ticks with the gyro declared stuck
+  std::uint32_t failsafe_tick = 0;  // tick of the first failsafe transition (0: none)
 };
 
 template <class T> class ControlTask {
  public:
   ControlTask(hal::Hal& hal, const Params<T>& params, const TaskConfig& cfg);
 
-  void arm() { if (mode_ == FlightMode::Disarmed) mode_ = FlightMode::Armed; }
-  void disarm() { mode_ = FlightMode::Disarmed; }
+  void arm() {
+    if (fs_.mode == FlightMode::Disarmed) fs_ = FailsafeState{FlightMode::Armed, 0};
+  }
+  void disarm() { fs_ = FailsafeState{}; }
   void tick();
 
-  FlightMode mode() const { return mode_; }
+  FlightMode mode() const { return fs_.mode; }
   const TaskStats& stats() const { return stats_; }
   const State<T>& estimate() const { return x_; }
   const Reference<T>& reference() const { return ref_; }
@@ -46,6 +56,7 @@ template <class T> class ControlTask {
 
  private:
   void update_estimate();
+  bool loss_of_control();
   void publish(const InnerOutput<T>& in, std::uint32_t cycles);
 
   hal::Hal& hal_;
@@ -55,7 +66,11 @@ template <class T> class ControlTask {
   T dt_;
   State<T> x_{};
   Reference<T> ref_{};
-  FlightMode mode_ = FlightMode::Disarmed;
+  FailsafeState fs_{};
+  T descend_yaw_ = T(0);
+  std::uint32_t frozen_count_ = 0, loc_count_ = 0;
+  float last_gyro_[3] = {0, 0, 0};
+  bool have_last_gyro_ = false;
   TaskStats stats_{};
   std::uint32_t imu_age_ = 0, pose_age_ = 0;
   bool have_imu_ = false, have_pose_ = false;

@@ -91,6 +91,12 @@ template <class T> class Controller {
     return o;
   }
 
+  // Failsafe descent: the outer loop's command replaced by level attitude and a fixed U4.
+  void command_level(T u4) {
+    st_.outer.thrust = ThrustCommand<T>{};
+    st_.outer.thrust.u4 = u4;
+  }
+
   const ControllerState<T>& state() const { return st_; }
   const Params<T>& params() const { return p_; }
   const MixerCoeffs<T>& mixer_coeffs() const { return mixer_; }

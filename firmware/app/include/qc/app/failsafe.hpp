@@ -1,0 +1,48 @@
+// Arming and failsafe state machine, pure (the task feeds it one health record per tick).
+//   Armed    -> Descend   pose feed lost (no good sample for sample_hold_ticks): level attitude,
+//                         yaw held, thrust descend_thrust_ratio * g (drag-limited descent)
+//   Armed    -> Failsafe  IMU lost, or loss of control (tilt or rate beyond limits for loc_ticks)
+//   Descend  -> Failsafe  IMU lost, loss of control, or descend_max_ticks elapsed
+//   Failsafe: motors off; left only through disarm() + arm() (never by itself)
+#pragma once
+#include <cstdint>
+
+namespace qc::app {
+
+enum class FlightMode : std::uint8_t { Disarmed = 0, Armed = 1, Descend = 2, Failsafe = 3 };
+
+struct Health {
+  bool imu_ok = false;
+  bool pose_ok = false;
+  bool loss_of_control = false;
+};
+
+struct FailsafeConfig {
+  std::uint32_t descend_max_ticks = 30000;  // 30 s at 1 kHz, then motors off
+};
+
+struct FailsafeState {
+  FlightMode mode = FlightMode::Disarmed;
+  std::uint32_t ticks_in_mode = 0;
+};
+
+inline FlightMode next_mode(const FailsafeConfig& cfg, FailsafeState& st, const Health& h) {
+  FlightMode next = st.mode;
+  switch (st.mode) {
+    case FlightMode::Armed:
+      if (!h.imu_ok || h.loss_of_control) next = FlightMode::Failsafe;
+      else if (!h.pose_ok) next = FlightMode::Descend;
+      break;
+    case FlightMode::Descend:
+      if (!h.imu_ok || h.loss_of_control || st.ticks_in_mode >= cfg.descend_max_ticks) next = FlightMode::Failsafe;
+      break;
+    case FlightMode::Disarmed:
+    case FlightMode::Failsafe:
+      break;
+  }
+  st.ticks_in_mode = next == st.mode ? st.ticks_in_mode + 1 : 0;
+  st.mode = next;
+  return next;
+}
+
+}  // namespace qc::app
