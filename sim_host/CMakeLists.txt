@@ -1,5 +1,5 @@
 # The plant (no controller code) and the SIL program.
-add_library(qc_plant STATIC src/plant.cpp src/scenario.cpp)
+add_library(qc_plant STATIC src/plant.cpp src/scenario.cpp src/fault.cpp)
 target_include_directories(qc_plant PUBLIC include)
 target_link_libraries(qc_plant PUBLIC qc_core)
 qc_set_warnings(qc_plant)

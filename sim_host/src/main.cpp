@@ -16,7 +16,8 @@ const char* kUsage =
     "usage: sim_host [--scenario 1|2|3] [--params paper|flight] [--controller nftsmc]\n"
     "                [--actuators ideal|rotors] [--rate-inner HZ] [--rate-outer HZ]\n"
     "                [--duration S] [--seed K] [--plant-dt S] [--log-rate HZ]\n"
-    "                [--scalar float|double] [--out DIR]\n";
+    "                [--scalar float|double] [--out DIR]\n"
+    "                [--fault NAME] [--fault-start S] [--fault-duration S]\n";
 
 double to_number(const std::string& flag, const std::string& v) {
   std::size_t used = 0;
@@ -78,6 +79,14 @@ int main(int argc, char** argv) {
       } else if (flag == "--scalar") {
         if (v != "float" && v != "double") throw std::invalid_argument("--scalar must be float or double");
         cfg.double_scalar = v == "double";
+      } else if (flag == "--fault") {
+        cfg.fault.kind = qc::sim::fault_by_name(v);
+      } else if (flag == "--fault-start") {
+        cfg.fault.start_s = to_number(flag, v);
+        if (!(cfg.fault.start_s >= 0)) throw std::invalid_argument("--fault-start must be >= 0");
+      } else if (flag == "--fault-duration") {
+        cfg.fault.duration_s = to_number(flag, v);
+        if (!(cfg.fault.duration_s >= 0)) throw std::invalid_argument("--fault-duration must be >= 0");
       } else if (flag == "--out") {
         out_dir = v;
       } else {
@@ -108,6 +117,11 @@ int main(int argc, char** argv) {
   if (sum.diverged || !sum.finite) {
     std::fprintf(stderr, "sim_host: flight DIVERGED at t = %.3f s (finite state: %s)\n", sum.diverged_at_s,
                  sum.finite ? "yes" : "no");
+    return 3;
+  }
+  if (sum.lost_control_at_s >= 0 && cfg.fault.kind == qc::sim::FaultKind::None) {
+    std::fprintf(stderr, "sim_host: flight DIVERGED: loss of control declared at t = %.3f s, motors stopped\n",
+                 sum.lost_control_at_s);
     return 3;
   }
   return 0;

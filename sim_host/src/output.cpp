@@ -26,6 +26,11 @@ template <std::size_t N> std::string json_array(const std::array<double, N>& a) 
   return o.str();
 }
 
+const char* mode_name(int m) {
+  static const char* names[] = {"disarmed", "armed", "descend", "failsafe"};
+  return m >= 0 && m < 4 ? names[m] : "?";
+}
+
 const char* actuator_name(ActuatorMode m) { return m == ActuatorMode::Ideal ? "ideal" : "rotors"; }
 
 }  // namespace
@@ -79,6 +84,16 @@ std::string summary_json(const SilConfig& c, const SilSummary& s) {
     << "  \"settling_tolerance_m\": " << c.settling_tolerance_m << ",\n"
     << "  \"settling_time_s\": " << (s.settling_time_s < 0 ? std::string("null") : std::to_string(s.settling_time_s)) << ",\n"
     << "  \"sensor_faults\": " << s.sensor_faults << ",\n"
+    << "  \"fault\": \"" << fault_name(c.fault.kind) << "\",\n"
+    << "  \"fault_window_s\": [" << c.fault.start_s << ", " << c.fault.start_s + c.fault.duration_s << "],\n"
+    << "  \"lost_control_at_s\": " << (s.lost_control_at_s < 0 ? std::string("null") : std::to_string(s.lost_control_at_s)) << ",\n"
+    << "  \"commands_finite\": " << (s.commands_finite ? "true" : "false") << ",\n"
+    << "  \"failsafe_time_s\": " << (s.failsafe_time_s < 0 ? std::string("null") : std::to_string(s.failsafe_time_s)) << ",\n"
+    << "  \"final_mode\": \"" << mode_name(s.final_mode) << "\",\n"
+    << "  \"max_error_after_fault_start_m\": " << s.max_error_m << ",\n"
+    << "  \"final_error_m\": " << s.final_error_m << ",\n"
+    << "  \"max_tilt_rad\": " << s.max_tilt_rad << ",\n"
+    << "  \"final_vz_m_s\": " << s.final_vz << ",\n"
     << "  \"ticks\": " << s.ticks << "\n"
     << "}\n";
   return o.str();
@@ -96,7 +111,7 @@ std::string summary_line(const SilConfig& c, const SilSummary& s) {
                 "scenario=%d params=%s actuators=%s inner=%.0fHz outer=%.0fHz finite=%s "
                 "pos_rms=[%.4f %.4f %.4f]m att_rms=[%.4f %.4f %.4f]rad sat=%.3f settle=%.2fs",
                 c.scenario, c.params.c_str(), actuator_name(c.actuators), s.rate_inner_hz, s.rate_outer_hz,
-                s.finite && !s.diverged ? "yes" : "NO", s.pos_rms[0], s.pos_rms[1], s.pos_rms[2], s.att_rms[0],
+                s.finite && !s.diverged && s.lost_control_at_s < 0 ? "yes" : "NO", s.pos_rms[0], s.pos_rms[1], s.pos_rms[2], s.att_rms[0],
                 s.att_rms[1], s.att_rms[2], s.saturation_fraction, s.settling_time_s);
   return buf;
 }

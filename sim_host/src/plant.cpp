@@ -29,7 +29,7 @@ std::array<double, 4> Plant::applied_u(const PlantState& x) const {
   if (mode_ == ActuatorMode::Ideal) return u_cmd_;
   std::array<double, 4> w2;
   for (int i = 0; i < 4; ++i) {
-    const double w = std::clamp(x.rotor[i], af_.rotor_min, af_.rotor_max);
+    const double w = i == fault_rotor_ ? fault_speed_ : std::clamp(x.rotor[i], af_.rotor_min, af_.rotor_max);
     w2[i] = w * w;
   }
   const double lk = af_.arm * af_.kappa;

@@ -50,6 +50,7 @@ Disturbance DisturbanceModel::operator()(double t) const {
     if (k >= random_.size()) k = random_.size() - 1;
     for (int i = 0; i < 6; ++i) d[i] += random_[k][i];
   }
+  for (double& v : d) v *= spec_.disturbance_scale;
   return d;
 }
 

@@ -24,6 +24,26 @@ struct Accumulator {
   double last_unsettled_t = 0;
 };
 
+// Faults that act on the plant or on the task's commands; sensor faults act in the host HAL.
+template <class T> void inject_fault(const FaultSpec& f, double t, app::ControlTask<T>& task, Plant& plant) {
+  switch (f.kind) {
+    case FaultKind::RotorZero:
+      if (f.started(t)) plant.set_rotor_fault(0, 0.0);
+      break;
+    case FaultKind::RotorMax:
+      if (f.started(t)) plant.set_rotor_fault(0, plant.airframe().rotor_max);
+      break;
+    case FaultKind::TiltSaturation:
+      task.set_position_offset(f.active(t) ? Vec3<T>(10, 0, 0) : Vec3<T>::Zero());
+      break;
+    case FaultKind::UzSaturation:
+      task.set_position_offset(f.active(t) ? Vec3<T>(0, 0, -15) : Vec3<T>::Zero());
+      break;
+    default:
+      break;
+  }
+}
+
 bool finite_state(const PlantState& x) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(x.euler[i]) || !std::isfinite(x.rate[i]) || !std::isfinite(x.pos[i]) ||
@@ -45,7 +65,8 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     throw std::invalid_argument("--rate-outer must divide --rate-inner");
   if (!(cfg.duration_s > 0 && cfg.duration_s <= 3600)) throw std::invalid_argument("--duration must be in (0, 3600] s");
 
-  const ScenarioSpec spec = scenario_spec(cfg.scenario);
+  ScenarioSpec spec = scenario_spec(cfg.scenario);
+  if (cfg.fault.kind == FaultKind::DisturbanceX2) spec.disturbance_scale = 2.0;
   const DisturbanceModel dist(spec, cfg.duration_s, cfg.seed);
   Airframe<double> af;
   {
@@ -66,6 +87,7 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   tc.outer_divider = divider;
   app::ControlTask<T> task(hal, params, tc);
   task.arm();
+  hal.set_fault(cfg.fault);
 
   SilSummary sum;
   sum.rate_inner_hz = inner;
@@ -77,6 +99,7 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
 
   for (std::uint64_t k = 0; k < ticks; ++k) {
     const double t = double(k) * period;
+    inject_fault(cfg.fault, t, task, plant);
     task.tick();
     const hal::ActuatorCommand& cmd = hal.last_command();
     const hal::TelemetryRecord& rec = hal.last_telemetry();
@@ -133,12 +156,18 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     for (int i = 0; i < 4; ++i) {
       u[i] = cmd.u[i];
       w[i] = cmd.rotor_rad_s[i];
+      sum.commands_finite = sum.commands_finite && std::isfinite(u[i]) && std::isfinite(w[i]);
     }
+    const bool armed_mode = rec.mode == std::uint8_t(app::FlightMode::Armed);
+    if (armed_mode && t >= cfg.fault.start_s) sum.max_error_m = std::max(sum.max_error_m, en);
+    if (t >= cfg.duration_s - 2.0) sum.final_error_m = std::max(sum.final_error_m, en);
+    sum.max_tilt_rad = std::max({sum.max_tilt_rad, std::fabs(x.euler[0]), std::fabs(x.euler[1])});
     plant.set_command(u, w);
     for (int j = 0; j < substeps; ++j) plant.step(t + j * h, h, dist);
     hal.advance_tick();
 
-    if (!finite_state(plant.state()) || !(en < cfg.divergence_limit_m)) {
+    // Away from the reference is the expected response once a failsafe has taken over.
+    if (!finite_state(plant.state()) || (armed_mode && !(en < cfg.divergence_limit_m))) {
       sum.diverged = true;
       sum.finite = finite_state(plant.state());
       sum.diverged_at_s = t;
@@ -146,6 +175,10 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     }
   }
   sum.ticks = task.stats().ticks;
+  if (task.stats().failsafe_tick > 0) sum.failsafe_time_s = double(task.stats().failsafe_tick) * period;
+  if (task.stats().loss_of_control_tick > 0) sum.lost_control_at_s = double(task.stats().loss_of_control_tick) * period;
+  sum.final_mode = int(task.mode());
+  sum.final_vz = plant.state().vel[2];
   sum.sensor_faults = task.stats().imu_faults + task.stats().pose_faults;
   const double n = double(std::max<std::uint64_t>(acc.n, 1));
   for (int i = 0; i < 3; ++i) {

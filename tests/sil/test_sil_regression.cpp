@@ -11,6 +11,7 @@
 //    (d6 constant) 0.01. Measured RMS (scenario 2, flight): 0.120, 0.0032, 0.0032, 0.0385, 0.0385, 1e-4.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -39,6 +40,7 @@ SilConfig config(int scenario, const char* params) {
 void expect_tracking(const SilSummary& s, double limit) {
   ASSERT_TRUE(s.finite);
   ASSERT_FALSE(s.diverged) << "diverged at " << s.diverged_at_s;
+  ASSERT_LT(s.lost_control_at_s, 0.0) << "loss of control at " << s.lost_control_at_s;
   for (int i = 0; i < 3; ++i) {
     EXPECT_LT(s.pos_rms[i], limit) << "axis " << i;
     EXPECT_TRUE(std::isfinite(s.att_rms[i]));
@@ -78,8 +80,9 @@ TEST(PaperSil, DivergesAt1kHzAndSaysSo) {
   c.rate_inner_hz = 1000;
   c.rate_outer_hz = 1000;
   const SilSummary s = qc::sim::run_sil(c);
-  EXPECT_TRUE(s.diverged);
-  EXPECT_LT(s.diverged_at_s, 20.0);
+  // Either the divergence detector or the task's loss-of-control failsafe must fire.
+  EXPECT_TRUE(s.diverged || s.lost_control_at_s >= 0);
+  EXPECT_LT(std::max(s.diverged_at_s, s.lost_control_at_s), 20.0);
   EXPECT_NE(qc::sim::summary_line(c, s).find("finite=NO"), std::string::npos);
 }
 

@@ -98,11 +98,12 @@ TEST(ControlTask, SilentOrBadPoseDescendsThenStops) {
     EXPECT_EQ(f.task.stats().failsafe_tick, 30u);
     EXPECT_EQ(f.task.stats().pose_faults, feed == ScriptedHal::Feed::NaN ? 21u : 0u);
     f.run(5);
-    // Level attitude, fixed thrust 0.95 g, motors still driven.
-    const auto& th = f.task.controller().state().outer.thrust;
-    EXPECT_EQ(th.phi_d, 0.0f);
-    EXPECT_EQ(th.theta_d, 0.0f);
-    EXPECT_FLOAT_EQ(th.u4, 0.95f * 9.81f);
+    // Level attitude, fixed thrust 0.95 g less the held vertical disturbance estimate, in [0.5g, g].
+    const auto& st = f.task.controller().state().outer;
+    EXPECT_EQ(st.thrust.phi_d, 0.0f);
+    EXPECT_EQ(st.thrust.theta_d, 0.0f);
+    const float expect = std::fmin(std::fmax(0.95f * 9.81f - st.d_hat(2), 0.5f * 9.81f), 9.81f);
+    EXPECT_NEAR(st.thrust.u4, expect, 1e-4f);
     EXPECT_TRUE(f.hal.last.armed);
     expect_finite_command(f.hal.last);
     f.hal.pose = ScriptedHal::Feed::Good;  // a returning feed does not resume the mission

@@ -87,18 +87,26 @@ template <class T> void ControlTask<T>::tick() {
   h.imu_ok = have_imu_ && imu_age_ <= cfg_.sample_hold_ticks;
   h.pose_ok = have_pose_ && pose_age_ <= cfg_.sample_hold_ticks;
   h.loss_of_control = loss_of_control();
+  if (h.loss_of_control && stats_.loss_of_control_tick == 0 && fs_.mode != FlightMode::Disarmed)
+    stats_.loss_of_control_tick = stats_.ticks;
   const FlightMode before = fs_.mode;
   const FlightMode mode = next_mode(cfg_.failsafe, fs_, h);
   if (mode != before && (mode == FlightMode::Descend || mode == FlightMode::Failsafe) && stats_.failsafe_tick == 0)
     stats_.failsafe_tick = stats_.ticks;
-  if (mode == FlightMode::Descend && before != FlightMode::Descend) descend_yaw_ = x_.euler(2);
+  if (mode == FlightMode::Descend && before != FlightMode::Descend) {
+    // Hold yaw; thrust ratio*g less the last vertical disturbance estimate, within [0.5g, 1g].
+    const T g = ctrl_.params().airframe.gravity;
+    descend_yaw_ = x_.euler(2);
+    descend_u4_ = clamp(T(cfg_.descend_thrust_ratio) * g - ctrl_.state().outer.d_hat(2), T(0.5) * g, g);
+  }
 
   if (mode == FlightMode::Descend) {  // level, yaw held, fixed thrust; the position loop is off
     ref_ = Reference<T>{};
     ref_.yaw = descend_yaw_;
-    ctrl_.command_level(T(cfg_.descend_thrust_ratio) * ctrl_.params().airframe.gravity);
+    ctrl_.command_level(descend_u4_);
   } else {
     ref_ = trajectory_at(ctrl_.params().trajectory, time_s());
+    ref_.pos += offset_;
     if (stats_.ticks % cfg_.outer_divider == 0) ctrl_.outer_step(x_, ref_);
   }
   const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_);

@@ -1,5 +1,7 @@
 #include "qc/hal/host/host_hal.hpp"
 
+#include <limits>
+
 namespace qc::hal {
 
 HostHal::HostHal(const sim::Plant& plant, const sim::NoiseSigmas& noise, double tick_period_s,
@@ -21,10 +23,21 @@ void HostHal::read_imu(ImuSample& out) {
     out.accel[i] = 0.0f;  // not used by the laws yet
   }
   out.fresh = true;
+  if (!fault_.active(now_s())) return;
+  if (fault_.kind == sim::FaultKind::ImuNan) {
+    out.gyro[0] = std::numeric_limits<float>::quiet_NaN();
+    out.gyro[1] = std::numeric_limits<float>::infinity();
+  } else if (fault_.kind == sim::FaultKind::ImuFrozen) {
+    if (!frozen_taken_)
+      for (int i = 0; i < 3; ++i) frozen_gyro_[i] = out.gyro[i];
+    frozen_taken_ = true;
+    for (int i = 0; i < 3; ++i) out.gyro[i] = frozen_gyro_[i];
+  }
 }
 
 void HostHal::read_pose(PoseSample& out) {
   out.fresh = tick_ % pose_divider_ == 0;
+  if (fault_.kind == sim::FaultKind::PoseStale && fault_.active(now_s())) out.fresh = false;
   if (!out.fresh) return;
   const sim::PlantState& x = plant_.state();
   out.t_us = micros();
@@ -33,6 +46,7 @@ void HostHal::read_pose(PoseSample& out) {
     out.vel[i] = noisy(x.vel[i], noise_.vel);
     out.euler[i] = noisy(x.euler[i], noise_.angle);
   }
+  if (fault_.kind == sim::FaultKind::PoseJump && fault_.active(now_s())) out.pos[0] += 3.0f;
 }
 
 }  // namespace qc::hal

@@ -34,6 +34,8 @@ class Plant {
   // Body rates p, q, r from the Euler rates (what a gyro measures).
   std::array<double, 3> body_rates() const;
   const Airframe<double>& airframe() const { return af_; }
+  // Actuator fault: rotor `index` (0..3) held at `speed` rad/s whatever it is commanded (-1: none).
+  void set_rotor_fault(int index, double speed) { fault_rotor_ = index; fault_speed_ = speed; }
 
  private:
   PlantState derivative(const PlantState& x, const Disturbance& d) const;
@@ -41,6 +43,8 @@ class Plant {
   Airframe<double> af_;
   ActuatorMode mode_;
   std::array<double, 4> u_cmd_{}, rotor_cmd_{};
+  int fault_rotor_ = -1;
+  double fault_speed_ = 0;
   PlantState x_{};
 };
 

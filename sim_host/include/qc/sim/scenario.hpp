@@ -16,6 +16,7 @@ struct NoiseSigmas {
 struct ScenarioSpec {
   int id = 2;
   bool paper_disturbance = true;
+  double disturbance_scale = 1.0;  // multiplies every disturbance (fault injection: x2)
   double random_sigma_att = 0;  // [rad/s^2]
   double random_sigma_pos = 0;  // [m/s^2]
   double random_hold_s = 0.01;

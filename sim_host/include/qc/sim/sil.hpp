@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "qc/sim/fault.hpp"
 #include "qc/sim/plant.hpp"
 
 namespace qc::sim {
@@ -23,7 +24,8 @@ struct SilConfig {
   double log_rate_hz = 200;
   std::array<double, 2> metric_window_s{5, 20};
   double settling_tolerance_m = 0.1;
-  double divergence_limit_m = 50;    // |position error| that declares divergence
+  double divergence_limit_m = 50;    // |position error| that declares divergence (while Armed)
+  FaultSpec fault{};
 };
 
 // One logged row (sampled at log_rate_hz).
@@ -48,6 +50,15 @@ struct SilSummary {
   double settling_time_s = -1;  // -1: never settled
   std::uint64_t ticks = 0;
   std::uint32_t sensor_faults = 0;
+  // Fault-injection outcome.
+  bool commands_finite = true;      // every actuator command of the flight was finite
+  double lost_control_at_s = -1;    // the task declared loss of control (-1: never)
+  double failsafe_time_s = -1;      // first Descend/Failsafe transition (-1: none)
+  int final_mode = 0;               // app::FlightMode at the end
+  double max_error_m = 0;           // max position-error norm from the fault start on, while Armed
+  double final_error_m = 0;         // max position-error norm over the last 2 s (recovery)
+  double max_tilt_rad = 0;          // max |phi|, |theta| over the flight
+  double final_vz = 0;              // vertical speed at the end [m/s]
 };
 
 using SampleSink = std::function<void(const SilSample&)>;

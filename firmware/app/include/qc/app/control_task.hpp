@@ -35,6 +35,7 @@ struct TaskStats {
   std::uint32_t max_cycles = 0;
   std::uint32_t frozen_imu = 0;   // ticks with the gyro declared stuck
   std::uint32_t failsafe_tick = 0;  // tick of the first failsafe transition (0: none)
+  std::uint32_t loss_of_control_tick = 0;  // tick loss of control was declared (0: never)
 };
 
 template <class T> class ControlTask {
@@ -46,6 +47,8 @@ template <class T> class ControlTask {
   }
   void disarm() { fs_ = FailsafeState{}; }
   void tick();
+  // Setpoint offset added to the mission reference (a ground-station nudge; SIL fault injection).
+  void set_position_offset(const Vec3<T>& offset) { offset_ = offset; }
 
   FlightMode mode() const { return fs_.mode; }
   const TaskStats& stats() const { return stats_; }
@@ -67,7 +70,8 @@ template <class T> class ControlTask {
   State<T> x_{};
   Reference<T> ref_{};
   FailsafeState fs_{};
-  T descend_yaw_ = T(0);
+  T descend_yaw_ = T(0), descend_u4_ = T(0);
+  Vec3<T> offset_ = Vec3<T>::Zero();
   std::uint32_t frozen_count_ = 0, loc_count_ = 0;
   float last_gyro_[3] = {0, 0, 0};
   bool have_last_gyro_ = false;

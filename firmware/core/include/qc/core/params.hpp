@@ -94,6 +94,10 @@ template <class T> Params<T> flight_params() {
   p.attitude.reach.k2 = T(6);
   // Position: the p/q reading (g2 = 5/3, Feng-Yu-Man / Yang-Yang form) instead of q = 3.
   p.position.reading = ExponentReading::Ratio;
+  // Tilt limit 0.6 -> 0.785 rad (45 deg, PX4's MPC_TILTMAX_AIR default): with 0.6 the horizontal
+  // authority U_z tan(tilt) was below twice the paper's d4 (fault-injection flight disturbance-x2).
+  p.thrust.tilt_max = T(0.785);
+  p.position.eps_limit = T(1.0);
   p.inner_rate_hz = T(1000);
   p.outer_rate_hz = T(250);
   return p;

@@ -24,7 +24,8 @@ template <class T> struct PositionNftsmcParams {
   // Guard (deviation): |epsdot|^(1-g2) -> max(|epsdot|, epsdot_floor)^(1-g2); Eq.(28) as printed
   // is infinite at epsdot = 0 (seed-notes 2.3).
   T epsdot_floor = T(1e-2);
-  T eps_limit = T(50);         // |eps| bound fed to sig^p (|eps|^5 stays finite in float)
+  T eps_limit = T(50);         // |eps| bound fed to the law (|eps|^5 stays finite in float)
+  T epsdot_limit = T(50);      // |epsdot| bound fed to the law
   Vec3<T> output_limit = Vec3<T>(T(50), T(50), T(80));  // |Ux|, |Uy|, |Uz| [m/s^2]
 };
 
@@ -67,7 +68,7 @@ PositionLawOutput<T> position_nftsmc(const PositionNftsmcParams<T>& p, const Vec
   const T g1 = p.p, g2 = position_exponent_epsdot(p);
   for (int i = 0; i < 3; ++i) {
     const T eps = clamp(pos(i) - ref.pos(i), -p.eps_limit, p.eps_limit);
-    const T epsdot = clamp(vel(i) - ref.vel(i), -p.eps_limit, p.eps_limit);
+    const T epsdot = clamp(vel(i) - ref.vel(i), -p.epsdot_limit, p.epsdot_limit);
     out.e(i) = eps;
     out.edot(i) = epsdot;
     out.s(i) = position_sliding_surface(eps, epsdot, p.v_eps(i), p.v_epsdot(i), g1, g2);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "qc/hal/hal.hpp"
+#include "qc/sim/fault.hpp"
 #include "qc/sim/plant.hpp"
 #include "qc/sim/scenario.hpp"
 
@@ -24,6 +25,7 @@ class HostHal final : public Hal {
   void write_telemetry(const TelemetryRecord& rec) override { rec_ = rec; }
   void kick_watchdog() override { ++watchdog_kicks_; }
 
+  void set_fault(const sim::FaultSpec& f) { fault_ = f; }
   const ActuatorCommand& last_command() const { return cmd_; }
   const TelemetryRecord& last_telemetry() const { return rec_; }
   std::uint64_t watchdog_kicks() const { return watchdog_kicks_; }
@@ -38,6 +40,10 @@ class HostHal final : public Hal {
   std::uint64_t tick_ = 0, watchdog_kicks_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  double now_s() const { return double(tick_) * period_; }
+  sim::FaultSpec fault_{};
+  float frozen_gyro_[3] = {0, 0, 0};
+  bool frozen_taken_ = false;
   ActuatorCommand cmd_{};
   TelemetryRecord rec_{};
 };
