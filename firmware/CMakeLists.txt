@@ -11,3 +11,8 @@ add_library(qc_app STATIC app/src/control_task.cpp)
 target_include_directories(qc_app PUBLIC app/include)
 target_link_libraries(qc_app PUBLIC qc_core qc_hal_api)
 qc_set_warnings(qc_app)
+
+if(CMAKE_CROSSCOMPILING)
+  # The STM32F405 flight image and its processor-in-the-loop variant.
+  add_subdirectory(board/stm32f405)
+endif()

@@ -1,0 +1,23 @@
+# STM32F405RG images (cross build only; preset `stm32f405`).
+include(Stm32Firmware)
+
+# Startup + runtime shared by both images.
+add_library(qc_stm32f405_startup OBJECT startup.cpp runtime.cpp)
+target_link_libraries(qc_stm32f405_startup PUBLIC qc_hal_stm32f4)
+qc_set_warnings(qc_stm32f405_startup)
+
+# Flight image: board HAL (IMU, pose UART, motors, telemetry, IWDG, arming).
+add_executable(qc_fw main.cpp $<TARGET_OBJECTS:qc_stm32f405_startup>)
+target_link_libraries(qc_fw PRIVATE qc_app qc_hal_stm32f4)
+qc_set_warnings(qc_fw)
+qc_stm32_image(qc_fw LINKER_SCRIPT ${QC_LINKER_DIR}/stm32f405rg.ld)
+qc_stm32_flash_targets(qc_fw)
+
+# Processor-in-the-loop image for qemu-system-arm -M netduinoplus2: the host plant
+# (sim_host/src/plant.cpp, compiled for the target) replaces the IMU/pose/motor drivers.
+add_executable(qc_fw_pil pil/pil_main.cpp pil/pil_hal.cpp ${PROJECT_SOURCE_DIR}/sim_host/src/plant.cpp
+               $<TARGET_OBJECTS:qc_stm32f405_startup>)
+target_include_directories(qc_fw_pil PRIVATE pil ${PROJECT_SOURCE_DIR}/sim_host/include)
+target_link_libraries(qc_fw_pil PRIVATE qc_app qc_hal_stm32f4)
+qc_set_warnings(qc_fw_pil)
+qc_stm32_image(qc_fw_pil LINKER_SCRIPT ${QC_LINKER_DIR}/stm32f405rg_qemu.ld)

@@ -1,0 +1,93 @@
+// Flight image: clocks, board HAL, ControlTask<float> on the TIM2 update interrupt.
+// The control objects are constructed (placement new, no heap) in CCM storage after the
+// clocks are up; the TIM2 ISR is the only place they are used from.
+#include <cstdint>
+#include <new>
+
+#include "qc/app/control_task.hpp"
+#include "qc/core/params.hpp"
+#include "qc/hal/stm32f4/board_hal.hpp"
+#include "qc/hal/stm32f4/fault.hpp"
+
+namespace {
+
+using namespace qc::hal::stm32f4;
+using Task = qc::app::ControlTask<float>;
+
+// Statically allocated control state in CCM (zero-wait, CPU-only; see docs/firmware.md).
+alignas(Task) __attribute__((section(".ccmbss"))) unsigned char g_task_mem[sizeof(Task)];
+alignas(Stm32Hal) __attribute__((section(".ccmbss"))) unsigned char g_hal_mem[sizeof(Stm32Hal)];
+alignas(qc::Params<float>) __attribute__((section(".ccmbss"))) unsigned char g_params_mem[sizeof(qc::Params<float>)];
+Task* g_task = nullptr;
+Stm32Hal* g_hal = nullptr;
+
+struct IsrStats {
+  std::uint32_t ticks = 0, overruns = 0, max_cycles = 0, last_cycles = 0;
+};
+__attribute__((section(".ccmbss"))) IsrStats g_isr;
+
+}  // namespace
+
+extern "C" void TIM2_IRQHandler() {
+  control_timer_ack();
+  const std::uint32_t c0 = dwt_cycles();
+  if (g_task != nullptr) {
+    const ArmState s = g_hal->update_arming(g_task->mode() != qc::app::FlightMode::Failsafe);
+    if (s == ArmState::Armed) {
+      if (g_task->mode() != qc::app::FlightMode::Armed) {
+        g_task->disarm();
+        g_task->arm();
+      }
+    } else if (g_task->mode() == qc::app::FlightMode::Armed) {
+      g_task->disarm();
+    }
+    g_task->tick();  // outer loop every outer_divider-th call, inner loop every call
+  }
+  const std::uint32_t cycles = dwt_cycles() - c0;  // 0 under QEMU (no DWT model)
+  g_isr.last_cycles = cycles;
+  if (cycles > g_isr.max_cycles) g_isr.max_cycles = cycles;
+  if (control_timer_pending()) {  // the next period already started: deadline missed
+    ++g_isr.overruns;
+    ++g_hal->stats().control_overruns;
+  }
+  ++g_isr.ticks;
+}
+
+extern "C" void EXTI4_IRQHandler() {
+  if (g_hal != nullptr) g_hal->on_imu_data_ready();
+  else reg(EXTI + exti::PR) = 1u << board::IMU_EXTI_LINE;
+}
+
+extern "C" void USART1_IRQHandler() {
+  if (g_hal != nullptr) g_hal->on_pose_uart();
+  else read_back(board::POSE_UART + usart::DR);
+}
+
+int main() {
+  const bool fault_latched = fault_boot_check();
+  const ClockInfo clk = clock_init();
+  dwt_init();
+
+  const auto* params = new (g_params_mem) qc::Params<float>(qc::flight_params<float>());
+  BoardConfig bc;
+  bc.protocol = MotorProtocol::Dshot600;  // or OneShot125 / Pwm400
+  bc.rotor_min = params->airframe.rotor_min;
+  bc.rotor_max = params->airframe.rotor_max;
+  bc.inner_rate_hz = 1000;
+  g_hal = new (g_hal_mem) Stm32Hal(bc);
+  // A clock fault is recorded but does not lock: HSI + PLL still gives 168 MHz; raw HSI
+  // (PLL failure) runs every rate-derived timer correctly but with less CPU headroom.
+  g_hal->init(clk, fault_latched);
+
+  qc::app::TaskConfig tc;
+  tc.inner_rate_hz = float(bc.inner_rate_hz);
+  tc.outer_divider = 4;  // 250 Hz outer loop
+  tc.cycle_budget = clk.sysclk_hz / bc.inner_rate_hz;
+  g_task = new (g_task_mem) Task(*g_hal, *params, tc);
+
+  control_timer_start(clk.apb1_timer_hz, bc.inner_rate_hz, board::PRIO_CONTROL);
+  for (;;) {
+    g_hal->service();  // telemetry out
+    __asm__ volatile("wfi");
+  }
+}

@@ -1,0 +1,136 @@
+// Processor-in-the-loop image (qemu-system-arm -M netduinoplus2): the flight image's startup,
+// clock init and TIM2 control interrupt, with the plant (sim_host/src/plant.cpp) behind the
+// HAL instead of the IMU / pose / motor drivers. The TIM2 ISR body mirrors one iteration of
+// sim_host's run_typed(): ControlTask::tick(), plant.set_command(), RK4 sub-steps of
+// h = period / ceil(period / 1e-4) with scenario 2's disturbance; rotors start at hover.
+// Configuration: flight_params<float>, rotor actuators, 1 kHz inner / 250 Hz outer, 3 s.
+// Output (semihosting): "PIL <t> <x> <y> <z> <phi> <theta> <psi>" every 10 ticks (10 ms) of
+// the plant state at the start of the tick (as sim_host's CSV), then "PIL_DONE ...", exit 0.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <new>
+
+#include "pil_disturbance.hpp"
+#include "pil_hal.hpp"
+#include "qc/app/control_task.hpp"
+#include "qc/core/params.hpp"
+#include "qc/hal/stm32f4/clock.hpp"
+#include "qc/hal/stm32f4/drivers.hpp"
+#include "qc/hal/stm32f4/fault.hpp"
+#include "qc/sim/plant.hpp"
+#include "semihosting.hpp"
+
+namespace {
+
+using namespace qc;
+using Task = app::ControlTask<float>;
+
+constexpr std::uint32_t kInnerHz = 1000, kOuterDivider = 4;
+constexpr std::uint32_t kTicks = 3000;   // 3 s
+constexpr std::uint32_t kLogEvery = 10;  // 100 Hz
+constexpr double kPeriod = 1.0 / double(kInnerHz);
+constexpr double kPlantDtMax = 1e-4;
+constexpr std::uint32_t kQemuTimerArr = 99;
+
+// Control and plant state in (the image's) CCM; see docs/firmware.md.
+alignas(Task) __attribute__((section(".ccmbss"))) unsigned char g_task_mem[sizeof(Task)];
+alignas(pil::PilHal) __attribute__((section(".ccmbss"))) unsigned char g_hal_mem[sizeof(pil::PilHal)];
+alignas(sim::Plant) __attribute__((section(".ccmbss"))) unsigned char g_plant_mem[sizeof(sim::Plant)];
+alignas(Params<float>) __attribute__((section(".ccmbss"))) unsigned char g_params_mem[sizeof(Params<float>)];
+
+Task* g_task = nullptr;
+pil::PilHal* g_hal = nullptr;
+sim::Plant* g_plant = nullptr;
+int g_substeps = 1;
+double g_h = kPeriod;
+
+struct IsrStats {
+  std::uint32_t ticks = 0, overruns = 0, max_cycles = 0;
+  bool done = false;
+};
+volatile IsrStats g_isr;
+
+void pil_step(std::uint32_t k) {
+  const double t = double(k) * kPeriod;
+  g_task->tick();
+  const hal::ActuatorCommand& cmd = g_hal->last_command();
+  const sim::PlantState& x = g_plant->state();
+  if (k % kLogEvery == 0) {
+    pil::Line l;
+    l.str("PIL ").f9(t);
+    for (double v : x.pos) l.put(' ').f9(v);
+    for (double v : x.euler) l.put(' ').f9(v);
+    l.emit();
+  }
+  std::array<double, 4> u, w;
+  for (int i = 0; i < 4; ++i) {
+    u[i] = cmd.u[i];
+    w[i] = cmd.rotor_rad_s[i];
+  }
+  g_plant->set_command(u, w);
+  for (int j = 0; j < g_substeps; ++j) g_plant->step(t + j * g_h, g_h, pil::paper_disturbance);
+  g_hal->advance_tick();
+}
+
+}  // namespace
+
+extern "C" void TIM2_IRQHandler() {
+  using namespace qc::hal::stm32f4;
+  control_timer_ack();
+  const std::uint32_t c0 = dwt_cycles();
+  if (g_task != nullptr && !g_isr.done) {
+    pil_step(g_isr.ticks);
+    g_isr.ticks = g_isr.ticks + 1;
+    if (g_isr.ticks >= kTicks) {
+      reg(board::CONTROL_TIM + tim::CR1) = 0;
+      reg(board::CONTROL_TIM + tim::DIER) = 0;
+      g_isr.done = true;
+    }
+  }
+  const std::uint32_t cycles = dwt_cycles() - c0;
+  if (cycles > g_isr.max_cycles) g_isr.max_cycles = cycles;
+  if (control_timer_pending()) g_isr.overruns = g_isr.overruns + 1;
+}
+
+int main() {
+  using namespace qc::hal::stm32f4;
+  fault_boot_check();
+  const ClockInfo clk = clock_init();  // QEMU: RCC reads 0, every wait times out -> raw HSI
+  dwt_init();
+  {
+    pil::Line l;
+    l.str("PIL_BOOT clock_faults=").hex(clk.faults).str(" sysclk_hz=").u(clk.sysclk_hz)
+        .str(" apb1_timer_hz=").u(clk.apb1_timer_hz);
+    l.emit();
+  }
+
+  const auto* pf = new (g_params_mem) Params<float>(flight_params<float>());
+  const Airframe<double> af = flight_params<double>().airframe;
+  g_plant = new (g_plant_mem) sim::Plant(af, sim::ActuatorMode::Rotors);
+  const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
+  g_plant->mutable_state().rotor = {hover, hover, hover, hover};
+  g_substeps = std::max(1, int(std::ceil(kPeriod / kPlantDtMax - 1e-9)));
+  g_h = kPeriod / g_substeps;
+  g_hal = new (g_hal_mem) pil::PilHal(*g_plant, kPeriod);
+  app::TaskConfig tc;
+  tc.inner_rate_hz = float(kInnerHz);
+  tc.outer_divider = kOuterDivider;
+  g_task = new (g_task_mem) Task(*g_hal, *pf, tc);
+  g_task->arm();
+
+  // QEMU's TIM2 counts at a fixed emulated clock, not the RCC tree's: program a short
+  // period so the ISR runs back to back (simulated time is counted in ticks, not wall time).
+  control_timer_start_raw(0, kQemuTimerArr, board::PRIO_CONTROL);
+  while (!g_isr.done) __asm__ volatile("wfi");
+
+  const app::TaskStats& s = g_task->stats();
+  pil::Line l;
+  l.str("PIL_DONE ticks=").u(s.ticks).str(" isr_overruns=").u(g_isr.overruns)
+      .str(" max_cycles=").u(g_isr.max_cycles).str(" task_max_cycles=").u(s.max_cycles)
+      .str(" sensor_faults=").u(s.imu_faults + s.pose_faults).str(" mode=").u(unsigned(g_task->mode()))
+      .str(" watchdog_kicks=").u(g_hal->kicks());
+  l.emit();
+  pil::sh_exit(0);
+}

@@ -1,0 +1,82 @@
+// qc::hal::Hal on the STM32F405 board: ICM-42688-P gyro (data-ready EXTI), pose feed on
+// USART1, motors on TIM3 (DShot600 / OneShot125 / PWM), telemetry on USART3, IWDG, arming.
+#pragma once
+#include <cstdint>
+
+#include "qc/hal/hal.hpp"
+#include "qc/hal/stm32f4/arming.hpp"
+#include "qc/hal/stm32f4/clock.hpp"
+#include "qc/hal/stm32f4/drivers.hpp"
+#include "qc/hal/stm32f4/pose_frame.hpp"
+
+namespace qc::hal::stm32f4 {
+
+struct BoardConfig {
+  MotorProtocol protocol = MotorProtocol::Dshot600;
+  float rotor_min = 100, rotor_max = 1000;  // [rad/s] mapped onto the ESC command range
+  float rotor_idle = 150;                   // failsafe idle speed [rad/s]
+  std::uint32_t inner_rate_hz = 1000;
+  std::uint32_t pose_timeout_ms = 100;      // no good frame for this long: link lost
+  std::uint32_t crc_error_limit = 10;       // CRC errors within one pose timeout: link bad
+  std::uint32_t imu_timeout_ms = 5;
+  std::uint32_t telemetry_divider = 10;     // one telemetry frame every N ticks (100 Hz)
+  std::uint32_t watchdog_ms = 50;
+  ArmingConfig arming{};
+};
+
+struct BoardStats {
+  std::uint32_t imu_samples = 0, uart_overruns = 0, telem_drops = 0, control_overruns = 0;
+};
+
+class Stm32Hal final : public Hal {
+ public:
+  explicit Stm32Hal(const BoardConfig& cfg) : cfg_(cfg), arming_(cfg.arming) {}
+
+  // Bring up every peripheral. Returns false if the IMU did not answer (arming refused).
+  bool init(const ClockInfo& clk, bool fault_latched);
+
+  std::uint64_t micros() override;
+  std::uint32_t cycle_count() override { return dwt_cycles(); }
+  void read_imu(ImuSample& out) override;
+  void read_pose(PoseSample& out) override;
+  void write_actuators(const ActuatorCommand& cmd) override;
+  void write_telemetry(const TelemetryRecord& rec) override;
+  void kick_watchdog() override { iwdg_kick(); }
+
+  // Once per control tick before ControlTask::tick(); `control_ok` = task not in failsafe.
+  ArmState update_arming(bool control_ok);
+  const ArmingStateMachine& arming() const { return arming_; }
+
+  void on_imu_data_ready();  // EXTI4 ISR
+  void on_pose_uart();       // USART1 ISR
+  void service();            // main loop: drain the telemetry ring to USART3
+  BoardStats& stats() { return stats_; }
+  const PoseParserStats& pose_stats() const { return parser_.stats(); }
+
+ private:
+  BoardConfig cfg_;
+  ArmingStateMachine arming_;
+  Motors motors_;
+  Icm42688 imu_;
+  PoseParser parser_;
+  BoardStats stats_{};
+  bool imu_ok_ = false, fault_ = false;
+  std::uint32_t us_last_ = 0;
+  std::uint64_t us_high_ = 0;
+
+  // Written by the ISRs, read by the control tick with interrupts masked (a few words).
+  ImuSample imu_latest_{};
+  volatile std::uint32_t imu_seq_ = 0;
+  std::uint32_t imu_seq_read_ = 0, imu_last_us_ = 0;
+  PoseSample pose_latest_{};
+  std::uint8_t pose_flags_ = 0;
+  volatile std::uint32_t pose_seq_ = 0;
+  std::uint32_t pose_seq_read_ = 0, pose_last_us_ = 0, crc_at_last_good_ = 0;
+
+  std::uint32_t tick_ = 0;
+  static constexpr std::uint32_t kTelemRing = 1024;  // power of two
+  std::uint8_t ring_[kTelemRing] = {};
+  volatile std::uint32_t ring_head_ = 0, ring_tail_ = 0;
+};
+
+}  // namespace qc::hal::stm32f4

@@ -1,0 +1,84 @@
+// Thin register-level drivers (no vendor library). All addresses come from regs.hpp / board.hpp.
+#pragma once
+#include <cstdint>
+
+#include "qc/hal/stm32f4/board.hpp"
+#include "qc/hal/stm32f4/dshot.hpp"
+
+namespace qc::hal::stm32f4 {
+
+void gpio_clock_enable_all();
+void gpio_af(const board::Pin& p);
+void gpio_output(const board::Pin& p, bool high);
+void gpio_input(const board::Pin& p);
+inline void gpio_write(const board::Pin& p, bool high) {
+  reg(p.port + gpio::BSRR) = high ? (1u << p.pin) : (1u << (p.pin + 16));
+}
+
+inline void irq_disable() { __asm__ volatile("cpsid i" ::: "memory"); }
+inline void irq_enable() { __asm__ volatile("cpsie i" ::: "memory"); }
+
+// ---- motors: DShot600 (timer + DMA burst) or PWM / OneShot125 on the same timer channels.
+enum class MotorProtocol : std::uint8_t { Dshot600 = 0, OneShot125 = 1, Pwm400 = 2 };
+
+class Motors {
+ public:
+  void init(MotorProtocol proto, std::uint32_t timer_hz);
+  // value per motor in 0..1 of the command range; stop = true sends "motor stop"
+  // (DShot 0, PWM/OneShot: the minimum pulse).
+  void write(const float (&x)[4], bool stop);
+  MotorProtocol protocol() const { return proto_; }
+  std::uint32_t dma_busy_skips() const { return busy_skips_; }
+
+ private:
+  void start_dshot_dma();
+  MotorProtocol proto_ = MotorProtocol::Dshot600;
+  DshotTiming dshot_{};
+  std::uint32_t pulse_min_ = 0, pulse_max_ = 0;  // PWM / OneShot125 in timer ticks
+  std::uint32_t busy_skips_ = 0;
+};
+
+// ---- ICM-42688-P over SPI (bank 0 registers, datasheet DS-000347 rev 1.x)
+namespace icm42688 {
+constexpr std::uint8_t DEVICE_CONFIG = 0x11, INT_CONFIG = 0x14, ACCEL_DATA_X1 = 0x1F,
+                       INT_STATUS = 0x2D, PWR_MGMT0 = 0x4E, GYRO_CONFIG0 = 0x4F, ACCEL_CONFIG0 = 0x50,
+                       INT_CONFIG1 = 0x64, INT_SOURCE0 = 0x65, WHO_AM_I = 0x75, REG_BANK_SEL = 0x76;
+constexpr std::uint8_t WHO_AM_I_VALUE = 0x47;
+constexpr float GYRO_LSB_PER_DPS = 16.4f;  // +-2000 dps
+constexpr float ACCEL_LSB_PER_G = 2048.0f; // +-16 g
+}  // namespace icm42688
+
+class Icm42688 {
+ public:
+  bool init();  // false: WHO_AM_I mismatch (recorded as an IMU fault; arming refused)
+  // Burst-read accel + gyro (12 bytes) and convert to SI body axes.
+  void read(float (&gyro)[3], float (&accel)[3]);
+
+ private:
+  std::uint8_t read_reg(std::uint8_t r);
+  void write_reg(std::uint8_t r, std::uint8_t v);
+  std::uint8_t xfer(std::uint8_t b);
+};
+
+// ---- USART (8N1, polling TX / RXNE interrupt RX)
+void uart_init(std::uint32_t base, std::uint32_t pclk_hz, std::uint32_t baud, bool rx_irq);
+inline bool uart_tx_ready(std::uint32_t base) { return (reg(base + usart::SR) & usart::SR_TXE) != 0; }
+inline void uart_put(std::uint32_t base, std::uint8_t b) { reg(base + usart::DR) = b; }
+
+// ---- IWDG: LSI (~32 kHz) / prescaler; timeout_ms up to ~4 s with /32.
+void iwdg_start(std::uint32_t timeout_ms);
+inline void iwdg_kick() { reg(IWDG + iwdg::KR) = iwdg::KEY_RELOAD; }
+
+// ---- TIM2 control tick and TIM5 microsecond clock
+void control_timer_start(std::uint32_t timer_hz, std::uint32_t rate_hz, std::uint8_t prio);
+// Same with raw prescaler / auto-reload values (the PIL image under QEMU, whose timer clock
+// is not derived from RCC).
+void control_timer_start_raw(std::uint32_t psc, std::uint32_t arr, std::uint8_t prio);
+// In the ISR: clear the update flag; returns true if another update was already pending
+// when called at the end of the ISR (an overrun).
+inline void control_timer_ack() { reg(board::CONTROL_TIM + tim::SR) = ~tim::SR_UIF; }
+inline bool control_timer_pending() { return (reg(board::CONTROL_TIM + tim::SR) & tim::SR_UIF) != 0; }
+void micros_timer_start(std::uint32_t timer_hz);
+inline std::uint32_t micros32() { return reg(board::MICROS_TIM + tim::CNT); }
+
+}  // namespace qc::hal::stm32f4

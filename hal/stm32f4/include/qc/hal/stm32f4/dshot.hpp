@@ -1,0 +1,51 @@
+// DShot frames and their timer/DMA encoding (pure, host-testable).
+// Frame: 16 bits, MSB first: 11-bit throttle value (0 = motor stop, 1..47 = ESC commands,
+// 48..2047 = throttle), 1 telemetry-request bit, 4-bit CRC = (v ^ v>>4 ^ v>>8) & 0xF over the
+// upper 12 bits v. DShot600: bit time 1.667 us; a '1' is high for 1.25 us (75 %), a '0' for
+// 0.625 us (37.5 %). With an 84 MHz timer clock: ARR + 1 = 140 ticks, T1H = 105, T0H = 53.
+#pragma once
+#include <cstdint>
+
+namespace qc::hal::stm32f4 {
+
+constexpr std::uint16_t kDshotStop = 0, kDshotMinThrottle = 48, kDshotMaxThrottle = 2047;
+
+constexpr std::uint16_t dshot_frame(std::uint16_t value11, bool telemetry) {
+  const std::uint16_t v = std::uint16_t(((value11 & 0x7FFu) << 1) | (telemetry ? 1u : 0u));
+  const std::uint16_t crc = std::uint16_t((v ^ (v >> 4) ^ (v >> 8)) & 0xFu);
+  return std::uint16_t((v << 4) | crc);
+}
+
+struct DshotTiming {
+  std::uint32_t period_ticks, t1h_ticks, t0h_ticks;
+};
+// DShot600 on a timer clocked at timer_hz (ARR = period_ticks - 1).
+constexpr DshotTiming dshot600_timing(std::uint32_t timer_hz) {
+  const std::uint32_t period = (timer_hz + 300000u) / 600000u;  // round(timer_hz / 600 kHz)
+  return {period, (period * 3u + 2u) / 4u, (period * 3u + 4u) / 8u};
+}
+
+// Throttle value for a rotor-speed command: linear in speed between the airframe's rotor
+// limits (an ESC calibration curve would go here). Non-positive or NaN commands -> min throttle.
+inline std::uint16_t dshot_throttle(float rotor_rad_s, float rotor_min, float rotor_max) {
+  if (!(rotor_max > rotor_min)) return kDshotMinThrottle;
+  float x = (rotor_rad_s - rotor_min) / (rotor_max - rotor_min);
+  if (!(x > 0.0f)) x = 0.0f;  // also catches NaN
+  if (x > 1.0f) x = 1.0f;
+  return std::uint16_t(float(kDshotMinThrottle) + x * float(kDshotMaxThrottle - kDshotMinThrottle) + 0.5f);
+}
+
+// Timer-burst DMA buffer for 4 channels: for each of the 16 bits one CCR1..CCR4 quadruple,
+// then kDshotTrailingSlots all-zero quadruples (line held low between frames).
+constexpr int kDshotBits = 16, kDshotTrailingSlots = 2, kDshotMotors = 4;
+constexpr int kDshotBufferWords = (kDshotBits + kDshotTrailingSlots) * kDshotMotors;
+
+inline void dshot_fill(const std::uint16_t (&frames)[kDshotMotors], const DshotTiming& t,
+                       std::uint32_t (&buf)[kDshotBufferWords]) {
+  for (int b = 0; b < kDshotBits; ++b)
+    for (int m = 0; m < kDshotMotors; ++m)
+      buf[b * kDshotMotors + m] = (frames[m] >> (15 - b)) & 1u ? t.t1h_ticks : t.t0h_ticks;
+  for (int i = kDshotBits * kDshotMotors; i < kDshotBufferWords; ++i) buf[i] = 0;
+}
+
+}  // namespace qc::hal::stm32f4

@@ -1,0 +1,127 @@
+#include "qc/hal/stm32f4/board_hal.hpp"
+
+namespace qc::hal::stm32f4 {
+
+bool Stm32Hal::init(const ClockInfo& clk, bool fault_latched) {
+  fault_ = fault_latched;
+  gpio_clock_enable_all();
+  motors_.init(cfg_.protocol, clk.apb1_timer_hz);
+  const float stop[4] = {0, 0, 0, 0};
+  motors_.write(stop, true);
+  micros_timer_start(clk.apb1_timer_hz);
+  imu_ok_ = imu_.init();
+  uart_init(board::POSE_UART, clk.apb2_hz, board::UART_BAUD, true);
+  nvic_enable(board::POSE_IRQ, board::PRIO_POSE);
+  uart_init(board::TELEM_UART, clk.apb1_hz, board::UART_BAUD, false);
+  iwdg_start(cfg_.watchdog_ms);
+  return imu_ok_;
+}
+
+std::uint64_t Stm32Hal::micros() {
+  const std::uint32_t now = micros32();
+  if (now < us_last_) us_high_ += 1ull << 32;
+  us_last_ = now;
+  return us_high_ | now;
+}
+
+void Stm32Hal::on_imu_data_ready() {
+  reg(EXTI + exti::PR) = 1u << board::IMU_EXTI_LINE;
+  ImuSample s;
+  imu_.read(s.gyro, s.accel);
+  s.t_us = micros32();
+  s.fresh = true;
+  imu_latest_ = s;  // the control ISR has lower priority: it never sees a half-written sample
+  imu_seq_ = imu_seq_ + 1;
+  ++stats_.imu_samples;
+}
+
+void Stm32Hal::on_pose_uart() {
+  const std::uint32_t sr = reg(board::POSE_UART + usart::SR);
+  if (sr & (usart::SR_ORE | usart::SR_FE | usart::SR_NF)) ++stats_.uart_overruns;
+  if (!(sr & (usart::SR_RXNE | usart::SR_ORE))) return;
+  const auto b = std::uint8_t(reg(board::POSE_UART + usart::DR));  // also clears ORE
+  if (!parser_.push(b)) return;
+  const PoseFrame& f = parser_.frame();
+  PoseSample p;
+  p.t_us = micros32();
+  for (int i = 0; i < 3; ++i) {
+    p.pos[i] = f.pos[i];
+    p.vel[i] = f.vel[i];
+    p.euler[i] = f.euler[i];
+  }
+  p.fresh = true;
+  pose_latest_ = p;
+  pose_flags_ = f.flags;
+  pose_seq_ = pose_seq_ + 1;
+}
+
+void Stm32Hal::read_imu(ImuSample& out) {
+  irq_disable();
+  const std::uint32_t seq = imu_seq_;
+  out = imu_latest_;
+  irq_enable();
+  out.fresh = seq != imu_seq_read_;
+  if (out.fresh) imu_last_us_ = std::uint32_t(out.t_us);
+  imu_seq_read_ = seq;
+}
+
+void Stm32Hal::read_pose(PoseSample& out) {
+  irq_disable();
+  const std::uint32_t seq = pose_seq_;
+  out = pose_latest_;
+  irq_enable();
+  out.fresh = seq != pose_seq_read_;
+  if (out.fresh) {
+    pose_last_us_ = std::uint32_t(out.t_us);
+    crc_at_last_good_ = parser_.stats().crc_errors;
+  }
+  pose_seq_read_ = seq;
+}
+
+ArmState Stm32Hal::update_arming(bool control_ok) {
+  const std::uint32_t now = micros32();
+  ArmingInputs in;
+  in.arm_request = (pose_flags_ & kPoseFlagArm) != 0;
+  in.kill = (pose_flags_ & kPoseFlagKill) != 0;
+  const bool pose_recent = pose_seq_ != 0 && now - pose_last_us_ <= cfg_.pose_timeout_ms * 1000u;
+  in.link_ok = pose_recent && parser_.stats().crc_errors - crc_at_last_good_ < cfg_.crc_error_limit;
+  in.imu_ok = imu_ok_ && imu_seq_ != 0 && now - imu_last_us_ <= cfg_.imu_timeout_ms * 1000u;
+  in.control_ok = control_ok;
+  in.fault = fault_;
+  return arming_.step(in, 1000u / cfg_.inner_rate_hz);
+}
+
+void Stm32Hal::write_actuators(const ActuatorCommand& cmd) {
+  const float span = cfg_.rotor_max - cfg_.rotor_min;
+  float x[4];
+  const MotorOutput out = arming_.output();
+  for (int i = 0; i < 4; ++i) {
+    const float w = out == MotorOutput::Command && cmd.armed ? cmd.rotor_rad_s[i] : cfg_.rotor_idle;
+    x[i] = (w - cfg_.rotor_min) / span;
+  }
+  motors_.write(x, out == MotorOutput::Stop);
+}
+
+void Stm32Hal::write_telemetry(const TelemetryRecord& rec) {
+  if (tick_++ % cfg_.telemetry_divider != 0) return;
+  std::uint8_t frame[kTelemFrameSize];
+  encode_telemetry_frame(rec, std::uint8_t(arming_.state()), frame);
+  const std::uint32_t head = ring_head_, tail = ring_tail_;
+  if (kTelemRing - (head - tail) < kTelemFrameSize) {
+    ++stats_.telem_drops;
+    return;
+  }
+  for (std::uint32_t i = 0; i < kTelemFrameSize; ++i) ring_[(head + i) & (kTelemRing - 1)] = frame[i];
+  ring_head_ = head + std::uint32_t(kTelemFrameSize);
+}
+
+void Stm32Hal::service() {
+  std::uint32_t tail = ring_tail_;
+  while (tail != ring_head_ && uart_tx_ready(board::TELEM_UART)) {
+    uart_put(board::TELEM_UART, ring_[tail & (kTelemRing - 1)]);
+    ++tail;
+  }
+  ring_tail_ = tail;
+}
+
+}  // namespace qc::hal::stm32f4

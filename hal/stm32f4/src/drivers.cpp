@@ -1,0 +1,285 @@
+#include "qc/hal/stm32f4/drivers.hpp"
+
+#include "qc/hal/stm32f4/fault.hpp"
+
+namespace qc::hal::stm32f4 {
+
+// The DShot burst buffer must be DMA-reachable: SRAM, never CCM (see linker/stm32f4_sections.ld).
+__attribute__((section(".dma_buffers"), aligned(4))) static std::uint32_t g_dshot_buf[kDshotBufferWords];
+
+// ------------------------------------------------------------------ GPIO
+void gpio_clock_enable_all() {
+  reg(RCC + rcc::AHB1ENR) |= rcc::GPIOAEN | rcc::GPIOBEN | rcc::GPIOCEN | rcc::DMA1EN | rcc::CCMDATARAMEN;
+  read_back(RCC + rcc::AHB1ENR);  // read back: the clock is running before the first access
+}
+
+static void gpio_mode(const board::Pin& p, std::uint32_t mode) {
+  const std::uint32_t s = 2u * p.pin;
+  reg(p.port + gpio::MODER) = (reg(p.port + gpio::MODER) & ~(3u << s)) | (mode << s);
+  reg(p.port + gpio::OSPEEDR) |= 2u << s;  // high speed
+}
+
+void gpio_af(const board::Pin& p) {
+  const std::uint32_t afr = p.port + (p.pin < 8 ? gpio::AFRL : gpio::AFRH);
+  const std::uint32_t s = 4u * (p.pin % 8u);
+  reg(afr) = (reg(afr) & ~(0xFu << s)) | (std::uint32_t(p.af) << s);
+  gpio_mode(p, gpio::MODE_AF);
+}
+
+void gpio_output(const board::Pin& p, bool high) {
+  gpio_write(p, high);
+  gpio_mode(p, gpio::MODE_OUT);
+}
+
+void gpio_input(const board::Pin& p) { gpio_mode(p, gpio::MODE_IN); }
+
+// ------------------------------------------------------------------ motors
+void motors_emergency_stop() {
+  reg(board::MOTOR_TIM + tim::CCER) = 0;
+  reg(dma::stream(board::MOTOR_DMA, board::MOTOR_DMA_STREAM) + dma::SxCR) &= ~dma::CR_EN;
+  for (const board::Pin& p : board::MOTOR_PINS) {
+    gpio_write(p, false);
+    const std::uint32_t s = 2u * p.pin;
+    reg(p.port + gpio::MODER) = (reg(p.port + gpio::MODER) & ~(3u << s)) | (gpio::MODE_OUT << s);
+  }
+}
+
+void Motors::init(MotorProtocol proto, std::uint32_t timer_hz) {
+  proto_ = proto;
+  reg(RCC + rcc::APB1ENR) |= rcc::TIM3EN;
+  read_back(RCC + rcc::APB1ENR);
+  const std::uint32_t t = board::MOTOR_TIM;
+  reg(t + tim::CR1) = 0;
+  std::uint32_t psc = 0, arr = 0;
+  switch (proto) {
+    case MotorProtocol::Dshot600:
+      dshot_ = dshot600_timing(timer_hz);
+      arr = dshot_.period_ticks - 1;
+      break;
+    case MotorProtocol::OneShot125: {  // 125..250 us pulses, 28 MHz ticks at 84 MHz, 1 kHz frame
+      psc = timer_hz / 28000000u > 0 ? timer_hz / 28000000u - 1 : 0;
+      const std::uint32_t tick_hz = timer_hz / (psc + 1);
+      pulse_min_ = tick_hz / 8000u;  // 125 us
+      pulse_max_ = tick_hz / 4000u;  // 250 us
+      arr = tick_hz / 1000u - 1;
+      break;
+    }
+    case MotorProtocol::Pwm400: {  // 1000..2000 us pulses at 400 Hz, 1 MHz ticks
+      psc = timer_hz / 1000000u - 1;
+      pulse_min_ = 1000;
+      pulse_max_ = 2000;
+      arr = 2500 - 1;
+      break;
+    }
+  }
+  reg(t + tim::PSC) = psc;
+  reg(t + tim::ARR) = arr;
+  reg(t + tim::CCMR1) = tim::OC_PWM1_PRELOAD | (tim::OC_PWM1_PRELOAD << 8);
+  reg(t + tim::CCMR2) = tim::OC_PWM1_PRELOAD | (tim::OC_PWM1_PRELOAD << 8);
+  const std::uint32_t idle = proto == MotorProtocol::Dshot600 ? 0u : pulse_min_;
+  reg(t + tim::CCR1) = idle;
+  reg(t + tim::CCR2) = idle;
+  reg(t + tim::CCR3) = idle;
+  reg(t + tim::CCR4) = idle;
+  reg(t + tim::CCER) = tim::ccer_enable(1) | tim::ccer_enable(2) | tim::ccer_enable(3) | tim::ccer_enable(4);
+  if (proto == MotorProtocol::Dshot600) {
+    reg(t + tim::DCR) = tim::dcr(tim::CCR1, 4);  // each update: 4 words to CCR1..CCR4
+    reg(t + tim::DIER) = tim::DIER_UDE;
+  }
+  reg(t + tim::EGR) = tim::EGR_UG;
+  reg(t + tim::CR1) = tim::CR1_ARPE | tim::CR1_CEN;
+  for (const board::Pin& p : board::MOTOR_PINS) gpio_af(p);
+}
+
+void Motors::start_dshot_dma() {
+  const std::uint32_t s = dma::stream(board::MOTOR_DMA, board::MOTOR_DMA_STREAM);
+  if (reg(s + dma::SxCR) & dma::CR_EN) {  // previous frame (30 us) still going: skip this one
+    ++busy_skips_;
+    return;
+  }
+  const int sn = board::MOTOR_DMA_STREAM;
+  reg(board::MOTOR_DMA + (sn < 4 ? dma::LIFCR : dma::HIFCR)) = dma::ALL_FLAGS << dma::flag_shift(sn);
+  reg(s + dma::SxPAR) = board::MOTOR_TIM + tim::DMAR;
+  reg(s + dma::SxM0AR) = reinterpret_cast<std::uint32_t>(&g_dshot_buf[0]);
+  reg(s + dma::SxNDTR) = kDshotBufferWords;
+  reg(s + dma::SxFCR) = 0;  // direct mode
+  reg(s + dma::SxCR) = dma::cr_chsel(board::MOTOR_DMA_CHANNEL) | dma::CR_MSIZE_32 | dma::CR_PSIZE_32 |
+                       dma::CR_MINC | dma::CR_DIR_M2P | dma::CR_PL_HIGH;
+  reg(s + dma::SxCR) |= dma::CR_EN;
+}
+
+void Motors::write(const float (&x)[4], bool stop) {
+  if (proto_ == MotorProtocol::Dshot600) {
+    std::uint16_t frames[4];
+    for (int i = 0; i < 4; ++i)
+      frames[i] = dshot_frame(stop ? kDshotStop : dshot_throttle(x[i], 0.0f, 1.0f), false);
+    if (reg(dma::stream(board::MOTOR_DMA, board::MOTOR_DMA_STREAM) + dma::SxCR) & dma::CR_EN) {
+      ++busy_skips_;
+      return;
+    }
+    dshot_fill(frames, dshot_, g_dshot_buf);
+    start_dshot_dma();
+    return;
+  }
+  const std::uint32_t span = pulse_max_ - pulse_min_;
+  std::uint32_t ccr[4];
+  for (int i = 0; i < 4; ++i) {
+    float v = stop ? 0.0f : x[i];
+    if (!(v > 0.0f)) v = 0.0f;
+    if (v > 1.0f) v = 1.0f;
+    ccr[i] = pulse_min_ + std::uint32_t(v * float(span) + 0.5f);
+  }
+  const std::uint32_t t = board::MOTOR_TIM;
+  reg(t + tim::CCR1) = ccr[0];
+  reg(t + tim::CCR2) = ccr[1];
+  reg(t + tim::CCR3) = ccr[2];
+  reg(t + tim::CCR4) = ccr[3];
+}
+
+// ------------------------------------------------------------------ ICM-42688-P
+std::uint8_t Icm42688::xfer(std::uint8_t b) {
+  const std::uint32_t s = board::IMU_SPI;
+  for (std::uint32_t i = 0; i < 1000 && !(reg(s + spi::SR) & spi::SR_TXE); ++i) {}
+  reg(s + spi::DR) = b;
+  for (std::uint32_t i = 0; i < 1000 && !(reg(s + spi::SR) & spi::SR_RXNE); ++i) {}
+  return std::uint8_t(reg(s + spi::DR));
+}
+
+std::uint8_t Icm42688::read_reg(std::uint8_t r) {
+  gpio_write(board::IMU_CS, false);
+  xfer(std::uint8_t(r | 0x80u));
+  const std::uint8_t v = xfer(0);
+  gpio_write(board::IMU_CS, true);
+  return v;
+}
+
+void Icm42688::write_reg(std::uint8_t r, std::uint8_t v) {
+  gpio_write(board::IMU_CS, false);
+  xfer(r);
+  xfer(v);
+  gpio_write(board::IMU_CS, true);
+}
+
+static void spin_us(std::uint32_t us) {
+  const std::uint32_t t0 = micros32();
+  // Bounded also in cycles, in case the micro timer does not run (emulation).
+  for (std::uint32_t i = 0; i < us * 50u && micros32() - t0 < us; ++i) __asm__ volatile("nop");
+}
+
+bool Icm42688::init() {
+  reg(RCC + rcc::APB2ENR) |= rcc::SPI1EN | rcc::SYSCFGEN;
+  read_back(RCC + rcc::APB2ENR);
+  gpio_output(board::IMU_CS, true);
+  gpio_af(board::IMU_SCK);
+  gpio_af(board::IMU_MISO);
+  gpio_af(board::IMU_MOSI);
+  gpio_input(board::IMU_INT);
+  // Master, mode 3, f_PCLK2 / 8 = 10.5 MHz (ICM-42688-P: <= 24 MHz), software NSS.
+  reg(board::IMU_SPI + spi::CR1) = spi::CR1_MSTR | spi::CR1_CPOL | spi::CR1_CPHA | spi::cr1_br(2) |
+                                   spi::CR1_SSM | spi::CR1_SSI | spi::CR1_SPE;
+  using namespace icm42688;
+  write_reg(REG_BANK_SEL, 0);
+  write_reg(DEVICE_CONFIG, 0x01);  // soft reset
+  spin_us(2000);
+  const bool ok = read_reg(WHO_AM_I) == WHO_AM_I_VALUE;
+  write_reg(INT_CONFIG, 0x03);     // INT1 push-pull, active high, pulsed
+  write_reg(INT_CONFIG1, 0x00);    // INT_ASYNC_RESET = 0 (required for INT1 to work)
+  write_reg(INT_SOURCE0, 0x08);    // UI_DRDY_INT1_EN
+  write_reg(GYRO_CONFIG0, 0x06);   // +-2000 dps, ODR 1 kHz
+  write_reg(ACCEL_CONFIG0, 0x06);  // +-16 g, ODR 1 kHz
+  write_reg(PWR_MGMT0, 0x0F);      // gyro + accel low-noise mode
+  spin_us(300);                    // no register writes for 200 us after a mode change
+
+  // Data-ready: PC4 -> EXTI4, rising edge.
+  const std::uint32_t cr = SYSCFG + syscfg::EXTICR1 + 4u * (board::IMU_EXTI_LINE / 4);
+  const std::uint32_t sh = 4u * (board::IMU_EXTI_LINE % 4);
+  reg(cr) = (reg(cr) & ~(0xFu << sh)) | (board::IMU_EXTI_PORT_CODE << sh);
+  reg(EXTI + exti::RTSR) |= 1u << board::IMU_EXTI_LINE;
+  reg(EXTI + exti::FTSR) &= ~(1u << board::IMU_EXTI_LINE);
+  reg(EXTI + exti::PR) = 1u << board::IMU_EXTI_LINE;
+  reg(EXTI + exti::IMR) |= 1u << board::IMU_EXTI_LINE;
+  nvic_enable(board::IMU_IRQ, board::PRIO_IMU);
+  return ok;
+}
+
+void Icm42688::read(float (&gyro)[3], float (&accel)[3]) {
+  std::uint8_t b[12];
+  gpio_write(board::IMU_CS, false);
+  xfer(std::uint8_t(icm42688::ACCEL_DATA_X1 | 0x80u));
+  for (auto& v : b) v = xfer(0);
+  gpio_write(board::IMU_CS, true);
+  constexpr float kDeg = 3.14159265358979f / 180.0f;
+  float a[3], g[3];
+  for (int i = 0; i < 3; ++i) {
+    a[i] = float(std::int16_t(std::uint16_t(b[2 * i] << 8 | b[2 * i + 1]))) * (9.80665f / icm42688::ACCEL_LSB_PER_G);
+    g[i] = float(std::int16_t(std::uint16_t(b[6 + 2 * i] << 8 | b[7 + 2 * i]))) * (kDeg / icm42688::GYRO_LSB_PER_DPS);
+  }
+  for (int i = 0; i < 3; ++i) {
+    gyro[i] = board::IMU_SIGN[i] * g[board::IMU_AXIS[i]];
+    accel[i] = board::IMU_SIGN[i] * a[board::IMU_AXIS[i]];
+  }
+}
+
+// ------------------------------------------------------------------ USART
+void uart_init(std::uint32_t base, std::uint32_t pclk_hz, std::uint32_t baud, bool rx_irq) {
+  if (base == USART1) {
+    reg(RCC + rcc::APB2ENR) |= rcc::USART1EN;
+    gpio_af(board::POSE_TX);
+    gpio_af(board::POSE_RX);
+  } else if (base == USART3) {
+    reg(RCC + rcc::APB1ENR) |= rcc::USART3EN;
+    gpio_af(board::TELEM_TX);
+    gpio_af(board::TELEM_RX);
+  }
+  reg(base + usart::CR1) = 0;
+  reg(base + usart::BRR) = (pclk_hz + baud / 2) / baud;  // OVER8 = 0: BRR = f / baud (12.4 fixed point)
+  reg(base + usart::CR2) = 0;
+  reg(base + usart::CR3) = 0;
+  reg(base + usart::CR1) = usart::CR1_UE | usart::CR1_TE | usart::CR1_RE | (rx_irq ? usart::CR1_RXNEIE : 0u);
+}
+
+// ------------------------------------------------------------------ IWDG
+void iwdg_start(std::uint32_t timeout_ms) {
+  // LSI ~32 kHz; prescaler /8 -> 4 kHz: 4 counts per ms, 12-bit reload (<= ~1 s).
+  std::uint32_t rl = timeout_ms * 4u;
+  if (rl > 0xFFFu) rl = 0xFFFu;
+  reg(IWDG + iwdg::KR) = iwdg::KEY_START;
+  reg(IWDG + iwdg::KR) = iwdg::KEY_UNLOCK;
+  reg(IWDG + iwdg::PR) = 1;  // /8
+  reg(IWDG + iwdg::RLR) = rl;
+  for (std::uint32_t i = 0; i < 100000 && reg(IWDG + iwdg::SR) != 0; ++i) {}
+  iwdg_kick();
+}
+
+// ------------------------------------------------------------------ timers
+void control_timer_start(std::uint32_t timer_hz, std::uint32_t rate_hz, std::uint8_t prio) {
+  control_timer_start_raw(timer_hz / 1000000u - 1, 1000000u / rate_hz - 1, prio);  // 1 MHz ticks
+}
+
+void control_timer_start_raw(std::uint32_t psc, std::uint32_t arr, std::uint8_t prio) {
+  reg(RCC + rcc::APB1ENR) |= rcc::TIM2EN;
+  read_back(RCC + rcc::APB1ENR);
+  const std::uint32_t t = board::CONTROL_TIM;
+  reg(t + tim::CR1) = 0;
+  reg(t + tim::PSC) = psc;
+  reg(t + tim::ARR) = arr;
+  reg(t + tim::CNT) = 0;
+  reg(t + tim::EGR) = tim::EGR_UG;  // load PSC/ARR now
+  reg(t + tim::SR) = 0;
+  reg(t + tim::DIER) = tim::DIER_UIE;
+  nvic_enable(board::CONTROL_IRQ, prio);
+  reg(t + tim::CR1) = tim::CR1_URS | tim::CR1_CEN;
+}
+
+void micros_timer_start(std::uint32_t timer_hz) {
+  reg(RCC + rcc::APB1ENR) |= rcc::TIM5EN;
+  read_back(RCC + rcc::APB1ENR);
+  const std::uint32_t t = board::MICROS_TIM;
+  reg(t + tim::CR1) = 0;
+  reg(t + tim::PSC) = timer_hz / 1000000u - 1;
+  reg(t + tim::ARR) = 0xFFFFFFFFu;  // TIM5 is 32-bit
+  reg(t + tim::EGR) = tim::EGR_UG;
+  reg(t + tim::CR1) = tim::CR1_CEN;
+}
+
+}  // namespace qc::hal::stm32f4
