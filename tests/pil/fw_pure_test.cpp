@@ -1,0 +1,228 @@
+// Host unit tests of the firmware's pure pieces: CRC-16, pose frame parser, telemetry frame,
+// DShot encoding, arming state machine, and the PIL image's copy of scenario 2's disturbance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "pil_disturbance.hpp"
+#include "qc/hal/hal.hpp"
+#include "qc/hal/stm32f4/arming.hpp"
+#include "qc/hal/stm32f4/crc16.hpp"
+#include "qc/hal/stm32f4/dshot.hpp"
+#include "qc/hal/stm32f4/pose_frame.hpp"
+#include "qc/sim/scenario.hpp"
+
+using namespace qc::hal::stm32f4;
+
+namespace {
+
+PoseFrame sample_frame(std::uint16_t seq) {
+  PoseFrame f;
+  f.flags = kPoseFlagArm;
+  f.seq = seq;
+  f.t_us = 123456789u;
+  for (int i = 0; i < 3; ++i) {
+    f.pos[i] = 0.5f * float(i + 1);
+    f.vel[i] = -0.25f * float(i + 1);
+    f.euler[i] = 0.01f * float(i + 1);
+  }
+  return f;
+}
+
+int feed(PoseParser& p, const std::uint8_t* b, std::size_t n) {
+  int frames = 0;
+  for (std::size_t i = 0; i < n; ++i) frames += p.push(b[i]) ? 1 : 0;
+  return frames;
+}
+
+}  // namespace
+
+TEST(pil_crc16, CheckValue) {
+  const char* s = "123456789";
+  EXPECT_EQ(crc16_ccitt(reinterpret_cast<const std::uint8_t*>(s), 9), 0x29B1);
+}
+
+TEST(pil_pose_frame, RoundTrip) {
+  std::uint8_t b[kPoseFrameSize];
+  encode_pose_frame(sample_frame(7), b);
+  EXPECT_EQ(b[0], 0xA5);
+  EXPECT_EQ(b[1], 0x5A);
+  PoseParser p;
+  ASSERT_EQ(feed(p, b, sizeof b), 1);
+  const PoseFrame& f = p.frame();
+  EXPECT_EQ(f.seq, 7);
+  EXPECT_EQ(f.flags, kPoseFlagArm);
+  EXPECT_EQ(f.t_us, 123456789u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(f.pos[i], 0.5f * float(i + 1));
+    EXPECT_EQ(f.vel[i], -0.25f * float(i + 1));
+    EXPECT_EQ(f.euler[i], 0.01f * float(i + 1));
+  }
+  EXPECT_EQ(p.stats().frames, 1u);
+  EXPECT_EQ(p.stats().crc_errors, 0u);
+}
+
+TEST(pil_pose_frame, RejectsEveryCorruptedByte) {
+  std::uint8_t good[kPoseFrameSize];
+  encode_pose_frame(sample_frame(1), good);
+  for (std::size_t i = 2; i < kPoseFrameSize; ++i) {
+    std::uint8_t b[kPoseFrameSize];
+    std::memcpy(b, good, sizeof b);
+    b[i] ^= 0x10;
+    PoseParser p;
+    EXPECT_EQ(feed(p, b, sizeof b), 0) << "byte " << i;
+    EXPECT_EQ(p.stats().crc_errors + p.stats().bad_id, 1u) << "byte " << i;
+    EXPECT_EQ(feed(p, good, sizeof good), 1) << "recovers after byte " << i;
+  }
+}
+
+TEST(pil_pose_frame, ResyncsThroughGarbageAndCountsGaps) {
+  std::uint8_t a[kPoseFrameSize], c[kPoseFrameSize];
+  encode_pose_frame(sample_frame(10), a);
+  encode_pose_frame(sample_frame(13), c);
+  const std::uint8_t junk[] = {0x00, 0xA5, 0xA5, 0x11, 0x5A, 0xFF};
+  PoseParser p;
+  EXPECT_EQ(feed(p, junk, sizeof junk), 0);
+  EXPECT_EQ(feed(p, a, sizeof a), 1);
+  const std::uint8_t pre[] = {0xA5};  // a lone sync byte right before a frame
+  EXPECT_EQ(feed(p, pre, 1), 0);
+  EXPECT_EQ(feed(p, c, sizeof c), 1);
+  EXPECT_EQ(p.frame().seq, 13);
+  EXPECT_EQ(p.stats().seq_gaps, 2u);
+  EXPECT_GT(p.stats().resyncs, 0u);
+}
+
+TEST(pil_pose_frame, ByteWiseSplitFrames) {
+  PoseParser p;
+  int n = 0;
+  for (std::uint16_t s = 0; s < 50; ++s) {
+    std::uint8_t b[kPoseFrameSize];
+    encode_pose_frame(sample_frame(s), b);
+    n += feed(p, b, sizeof b);
+  }
+  EXPECT_EQ(n, 50);
+  EXPECT_EQ(p.stats().seq_gaps, 0u);
+}
+
+TEST(pil_telemetry_frame, LayoutAndCrc) {
+  qc::hal::TelemetryRecord r{};
+  r.tick = 42;
+  r.t_s = 0.042f;
+  r.pos[2] = 1.5f;
+  r.mode = 1;
+  r.cycles = 9999;
+  std::uint8_t b[kTelemFrameSize];
+  encode_telemetry_frame(r, 1, b);
+  EXPECT_EQ(b[0], 0xA5);
+  EXPECT_EQ(b[1], 0x5B);
+  EXPECT_EQ(b[2], 0x02);
+  EXPECT_EQ(b[3], kTelemPayload);
+  EXPECT_EQ(b[4], 42);
+  const std::uint16_t crc = std::uint16_t(b[kTelemFrameSize - 2] | b[kTelemFrameSize - 1] << 8);
+  EXPECT_EQ(crc, crc16_ccitt(b + 2, 2 + kTelemPayload));
+}
+
+TEST(pil_dshot, FrameCrcAndKnownValues) {
+  // throttle 1046, no telemetry: v = 0x82C, crc = (0x82C ^ 0x82 ^ 0x8) & 0xF = 0x6
+  EXPECT_EQ(dshot_frame(1046, false), 0x82C6);
+  EXPECT_EQ(dshot_frame(0, false), 0x0000);
+  EXPECT_EQ(dshot_frame(48, false) >> 5, 48);
+  EXPECT_EQ(dshot_frame(2047, true) >> 4, (2047 << 1) | 1);
+  for (std::uint16_t v = 0; v < 2048; ++v) {
+    const std::uint16_t f = dshot_frame(v, (v & 1) != 0);
+    const std::uint16_t hi = f >> 4;
+    EXPECT_EQ(f & 0xF, (hi ^ (hi >> 4) ^ (hi >> 8)) & 0xF);
+  }
+}
+
+TEST(pil_dshot, Dshot600TimingAt84MHz) {
+  const DshotTiming t = dshot600_timing(84000000);
+  EXPECT_EQ(t.period_ticks, 140u);  // 1.667 us
+  EXPECT_EQ(t.t1h_ticks, 105u);     // 1.25 us
+  EXPECT_EQ(t.t0h_ticks, 53u);      // 0.63 us
+}
+
+TEST(pil_dshot, BufferAndThrottleMapping) {
+  const DshotTiming t = dshot600_timing(84000000);
+  const std::uint16_t frames[4] = {0xFFFF, 0x0000, 0x8001, 0x82C6};
+  std::uint32_t buf[kDshotBufferWords];
+  dshot_fill(frames, t, buf);
+  EXPECT_EQ(buf[0], t.t1h_ticks);           // motor 0, bit 15
+  EXPECT_EQ(buf[1], t.t0h_ticks);           // motor 1, bit 15
+  EXPECT_EQ(buf[2], t.t1h_ticks);           // motor 2, bit 15 (0x8001)
+  EXPECT_EQ(buf[15 * 4 + 2], t.t1h_ticks);  // motor 2, bit 0
+  EXPECT_EQ(buf[14 * 4 + 2], t.t0h_ticks);
+  for (int i = 64; i < kDshotBufferWords; ++i) EXPECT_EQ(buf[i], 0u);
+  EXPECT_EQ(dshot_throttle(100.0f, 100.0f, 1000.0f), kDshotMinThrottle);
+  EXPECT_EQ(dshot_throttle(1000.0f, 100.0f, 1000.0f), kDshotMaxThrottle);
+  EXPECT_EQ(dshot_throttle(5000.0f, 100.0f, 1000.0f), kDshotMaxThrottle);
+  EXPECT_EQ(dshot_throttle(NAN, 100.0f, 1000.0f), kDshotMinThrottle);
+  EXPECT_EQ(dshot_throttle(-1.0f, 100.0f, 1000.0f), kDshotMinThrottle);
+}
+
+namespace {
+ArmingInputs healthy(bool arm) {
+  ArmingInputs in;
+  in.arm_request = arm;
+  in.link_ok = in.imu_ok = in.control_ok = true;
+  return in;
+}
+}  // namespace
+
+TEST(pil_arming, ArmsOnRisingEdgeOnlyWhenHealthy) {
+  ArmingStateMachine sm;
+  ArmingInputs in = healthy(true);
+  in.imu_ok = false;
+  EXPECT_EQ(sm.step(in, 1), ArmState::Disarmed);
+  EXPECT_EQ(sm.step(healthy(true), 1), ArmState::Disarmed);  // request held: no edge
+  EXPECT_EQ(sm.step(healthy(false), 1), ArmState::Disarmed);
+  EXPECT_EQ(sm.step(healthy(true), 1), ArmState::Armed);
+  EXPECT_EQ(sm.output(), MotorOutput::Command);
+  EXPECT_EQ(sm.step(healthy(false), 1), ArmState::Disarmed);  // request released
+}
+
+TEST(pil_arming, StaleLinkGoesIdleThenDisarms) {
+  ArmingConfig cfg;
+  cfg.idle_ms = 100;
+  ArmingStateMachine sm(cfg);
+  sm.step(healthy(false), 1);
+  sm.step(healthy(true), 1);
+  ASSERT_EQ(sm.state(), ArmState::Armed);
+  ArmingInputs lost = healthy(true);
+  lost.link_ok = false;
+  EXPECT_EQ(sm.step(lost, 1), ArmState::FailsafeIdle);
+  EXPECT_EQ(sm.output(), MotorOutput::Idle);
+  EXPECT_EQ(sm.step(healthy(true), 1), ArmState::Armed);  // link back within the idle time
+  sm.step(lost, 1);
+  for (int i = 0; i < 99; ++i) sm.step(lost, 1);
+  EXPECT_EQ(sm.state(), ArmState::FailsafeIdle);  // 99 ms idle
+  sm.step(lost, 1);                              // 100 ms: disarm
+  EXPECT_EQ(sm.state(), ArmState::Disarmed);
+  EXPECT_EQ(sm.output(), MotorOutput::Stop);
+  EXPECT_EQ(sm.step(healthy(true), 1), ArmState::Disarmed);  // needs a new edge
+  EXPECT_EQ(sm.failsafes(), 2u);
+}
+
+TEST(pil_arming, KillAndFaultLock) {
+  ArmingStateMachine sm;
+  sm.step(healthy(false), 1);
+  sm.step(healthy(true), 1);
+  ArmingInputs k = healthy(true);
+  k.kill = true;
+  EXPECT_EQ(sm.step(k, 1), ArmState::Disarmed);
+  ArmingInputs f = healthy(false);
+  f.fault = true;
+  EXPECT_EQ(sm.step(f, 1), ArmState::Locked);
+  EXPECT_EQ(sm.step(healthy(true), 1), ArmState::Locked);
+  EXPECT_EQ(sm.output(), MotorOutput::Stop);
+}
+
+TEST(pil_disturbance, MatchesSimHostBitForBit) {
+  for (int k = 0; k <= 30000; ++k) {
+    const double t = 1e-4 * k;
+    const auto a = qc::pil::paper_disturbance(t);
+    const auto b = qc::sim::DisturbanceModel::paper(t);
+    for (int i = 0; i < 6; ++i) ASSERT_EQ(a[i], b[i]) << "t=" << t << " i=" << i;
+  }
+}
