@@ -22,9 +22,24 @@
 #include "qc/sim/plant.hpp"
 #include "semihosting.hpp"
 
+extern "C" std::uint32_t _sstack, _estack;
+
 namespace {
 
 using namespace qc;
+
+// Stack high-water mark: paint the unused stack at boot, count the untouched words at the end.
+constexpr std::uint32_t kStackPaint = 0x57AC57ACu;
+__attribute__((noinline)) void paint_stack() {
+  std::uint32_t* sp;
+  __asm__ volatile("mov %0, sp" : "=r"(sp));
+  for (std::uint32_t* p = &_sstack; p < sp - 16; ++p) *p = kStackPaint;
+}
+std::uint32_t stack_used_bytes() {
+  const std::uint32_t* p = &_sstack;
+  while (p < &_estack && *p == kStackPaint) ++p;
+  return std::uint32_t(reinterpret_cast<std::uintptr_t>(&_estack) - reinterpret_cast<std::uintptr_t>(p));
+}
 using Task = app::ControlTask<float>;
 
 constexpr std::uint32_t kInnerHz = 1000, kOuterDivider = 4;
@@ -96,6 +111,7 @@ extern "C" void TIM2_IRQHandler() {
 
 int main() {
   using namespace qc::hal::stm32f4;
+  paint_stack();
   fault_boot_check();
   const ClockInfo clk = clock_init();  // QEMU: RCC reads 0, every wait times out -> raw HSI
   dwt_init();
@@ -130,7 +146,7 @@ int main() {
   l.str("PIL_DONE ticks=").u(s.ticks).str(" isr_overruns=").u(g_isr.overruns)
       .str(" max_cycles=").u(g_isr.max_cycles).str(" task_max_cycles=").u(s.max_cycles)
       .str(" sensor_faults=").u(s.imu_faults + s.pose_faults).str(" mode=").u(unsigned(g_task->mode()))
-      .str(" watchdog_kicks=").u(g_hal->kicks());
+      .str(" watchdog_kicks=").u(g_hal->kicks()).str(" stack_used_bytes=").u(stack_used_bytes());
   l.emit();
   pil::sh_exit(0);
 }
