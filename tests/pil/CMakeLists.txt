@@ -30,10 +30,10 @@ ExternalProject_Add(qc_pil_firmware
   BINARY_DIR ${QC_PIL_FW_DIR}
   CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
              -DCMAKE_BUILD_TYPE=Release -DQC_ARM_TOOLCHAIN_DIR=${QC_ARM_TOOLCHAIN_DIR}
-  BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target qc_fw_pil
+  BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target qc_fw_pil qc_fw_qemu_smoke
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON
-  BUILD_BYPRODUCTS ${QC_PIL_ELF})
+  BUILD_BYPRODUCTS ${QC_PIL_ELF} ${QC_PIL_FW_DIR}/bin/qc_fw_qemu_smoke.elf)
 
 add_executable(pil_compare pil_compare.cpp)
 qc_set_warnings(pil_compare)
@@ -46,3 +46,14 @@ add_test(NAME pil_qemu_vs_sil
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/pil_run -DPOS_TOL=1e-3 -DATT_TOL=1e-3 -DQEMU_TIMEOUT=50
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pil.cmake)
 set_tests_properties(pil_qemu_vs_sil PROPERTIES TIMEOUT 90 LABELS pil)
+
+# Flight image smoke run in QEMU (real startup, clock fallback, drivers, USART1 pose parsing).
+add_executable(pil_pose_feed pil_pose_feed.cpp ${QC_FW_HAL_DIR}/src/pose_frame.cpp)
+target_include_directories(pil_pose_feed PRIVATE ${QC_FW_HAL_DIR}/include)
+target_link_libraries(pil_pose_feed PRIVATE qc_hal_api)
+qc_set_warnings(pil_pose_feed)
+add_test(NAME pil_fw_qemu_smoke
+  COMMAND ${CMAKE_COMMAND} -DQEMU=${QC_QEMU_SYSTEM_ARM} -DELF=${QC_PIL_FW_DIR}/bin/qc_fw_qemu_smoke.elf
+          -DFEED=$<TARGET_FILE:pil_pose_feed> -DQEMU_TIMEOUT=30
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fw_smoke.cmake)
+set_tests_properties(pil_fw_qemu_smoke PROPERTIES TIMEOUT 60 LABELS pil)

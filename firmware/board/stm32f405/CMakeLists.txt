@@ -21,3 +21,10 @@ target_include_directories(qc_fw_pil PRIVATE pil ${PROJECT_SOURCE_DIR}/sim_host/
 target_link_libraries(qc_fw_pil PRIVATE qc_app qc_hal_stm32f4)
 qc_set_warnings(qc_fw_pil)
 qc_stm32_image(qc_fw_pil LINKER_SCRIPT ${QC_LINKER_DIR}/stm32f405rg_qemu.ld)
+
+# QEMU smoke image: the flight image's main.cpp and real drivers with a reporting hook, in the
+# QEMU memory layout (tests/pil boots it; see qemu_smoke.cpp for what it can and cannot show).
+add_executable(qc_fw_qemu_smoke main.cpp qemu_smoke.cpp $<TARGET_OBJECTS:qc_stm32f405_startup>)
+target_link_libraries(qc_fw_qemu_smoke PRIVATE qc_app qc_hal_stm32f4)
+qc_set_warnings(qc_fw_qemu_smoke)
+qc_stm32_image(qc_fw_qemu_smoke LINKER_SCRIPT ${QC_LINKER_DIR}/stm32f405rg_qemu.ld)

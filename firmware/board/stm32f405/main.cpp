@@ -8,6 +8,7 @@
 #include "qc/core/params.hpp"
 #include "qc/hal/stm32f4/board_hal.hpp"
 #include "qc/hal/stm32f4/fault.hpp"
+#include "fw_hooks.hpp"
 
 namespace {
 
@@ -26,6 +27,10 @@ struct IsrStats {
 };
 __attribute__((section(".ccmbss"))) IsrStats g_isr;
 
+}  // namespace
+
+namespace {
+ClockInfo g_clock;
 }  // namespace
 
 extern "C" void TIM2_IRQHandler() {
@@ -51,6 +56,7 @@ extern "C" void TIM2_IRQHandler() {
     ++g_hal->stats().control_overruns;
   }
   ++g_isr.ticks;
+  if (qc_fw_tick_hook) qc_fw_tick_hook(FwTickInfo{g_isr.ticks, g_isr.overruns, g_isr.max_cycles, g_hal, g_task, g_clock});
 }
 
 extern "C" void EXTI4_IRQHandler() {
@@ -66,6 +72,7 @@ extern "C" void USART1_IRQHandler() {
 int main() {
   const bool fault_latched = fault_boot_check();
   const ClockInfo clk = clock_init();
+  g_clock = clk;
   dwt_init();
 
   const auto* params = new (g_params_mem) qc::Params<float>(qc::flight_params<float>());
