@@ -3,7 +3,7 @@
  *   SRAM1  112 KB  @ 0x20000000 \ contiguous 128 KB, on the bus matrix: CPU + DMA1/DMA2
  *   SRAM2   16 KB  @ 0x2001C000 /
  *   CCM     64 KB  @ 0x10000000   D-bus only: zero wait state for the CPU, NOT reachable by DMA
- * The control state (.ccmbss) and the main/ISR stack live in CCM; DMA buffers stay in SRAM. */
+ * The control state (.ccmram) and the main/ISR stack live in CCM; DMA buffers stay in SRAM. */
 MEMORY
 {
   FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K

@@ -69,12 +69,12 @@ SECTIONS
   } > CCM AT > FLASH
   _siccmdata = LOADADDR(.ccmdata);
 
-  .ccmbss (NOLOAD) : ALIGN(4)
+  .ccmram (NOLOAD) : ALIGN(4)
   {
-    _sccmbss = .;
-    *(.ccmbss .ccmbss.*)
+    _sccmram = .;
+    *(.ccmram .ccmram.*)
     . = ALIGN(4);
-    _eccmbss = .;
+    _eccmram = .;
   } > CCM
 
   /* ---- SRAM (DMA-reachable): initialised data, zeroed data, DMA buffers, no-init record. */

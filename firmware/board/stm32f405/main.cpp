@@ -16,16 +16,16 @@ using namespace qc::hal::stm32f4;
 using Task = qc::app::ControlTask<float>;
 
 // Statically allocated control state in CCM (zero-wait, CPU-only; see docs/firmware.md).
-alignas(Task) __attribute__((section(".ccmbss"))) unsigned char g_task_mem[sizeof(Task)];
-alignas(Stm32Hal) __attribute__((section(".ccmbss"))) unsigned char g_hal_mem[sizeof(Stm32Hal)];
-alignas(qc::Params<float>) __attribute__((section(".ccmbss"))) unsigned char g_params_mem[sizeof(qc::Params<float>)];
+alignas(Task) __attribute__((section(".ccmram"))) unsigned char g_task_mem[sizeof(Task)];
+alignas(Stm32Hal) __attribute__((section(".ccmram"))) unsigned char g_hal_mem[sizeof(Stm32Hal)];
+alignas(qc::Params<float>) __attribute__((section(".ccmram"))) unsigned char g_params_mem[sizeof(qc::Params<float>)];
 Task* g_task = nullptr;
 Stm32Hal* g_hal = nullptr;
 
 struct IsrStats {
   std::uint32_t ticks = 0, overruns = 0, max_cycles = 0, last_cycles = 0;
 };
-__attribute__((section(".ccmbss"))) IsrStats g_isr;
+__attribute__((section(".ccmram"))) IsrStats g_isr;
 
 }  // namespace
 

@@ -1,6 +1,6 @@
 // Startup for the STM32F405: vector table, reset handler, fault handlers.
 // Reset: FPU on (CPACR) before any float code -> copy .data / .ccmdata -> zero .bss /
-// .ccmbss -> static constructors (.preinit_array, .init_array) -> main().
+// .ccmram -> static constructors (.preinit_array, .init_array) -> main().
 // The stack (MSP, used by thread mode and every ISR) sits in CCM (linker script).
 #include <cstdint>
 
@@ -9,7 +9,7 @@
 
 extern "C" {
 extern std::uint32_t _estack, _sidata, _sdata, _edata, _sbss, _ebss, _siccmdata, _sccmdata,
-    _eccmdata, _sccmbss, _eccmbss;
+    _eccmdata, _sccmram, _eccmram;
 extern void (*__preinit_array_start[])(), (*__preinit_array_end[])();
 extern void (*__init_array_start[])(), (*__init_array_end[])();
 int main();
@@ -82,7 +82,7 @@ extern "C" __attribute__((noreturn)) void Reset_Handler() {
   for (std::uint32_t *s = &_sidata, *d = &_sdata; d < &_edata;) *d++ = *s++;
   for (std::uint32_t *s = &_siccmdata, *d = &_sccmdata; d < &_eccmdata;) *d++ = *s++;
   for (std::uint32_t* d = &_sbss; d < &_ebss;) *d++ = 0;
-  for (std::uint32_t* d = &_sccmbss; d < &_eccmbss;) *d++ = 0;
+  for (std::uint32_t* d = &_sccmram; d < &_eccmram;) *d++ = 0;
   reg(scb::SHCSR) |= scb::SHCSR_MEMFAULTENA | scb::SHCSR_BUSFAULTENA | scb::SHCSR_USGFAULTENA;
   for (auto* f = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();
   for (auto* f = __init_array_start; f < __init_array_end; ++f) (*f)();

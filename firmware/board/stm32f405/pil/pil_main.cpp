@@ -50,10 +50,10 @@ constexpr double kPlantDtMax = 1e-4;
 constexpr std::uint32_t kQemuTimerArr = 99;
 
 // Control and plant state in (the image's) CCM; see docs/firmware.md.
-alignas(Task) __attribute__((section(".ccmbss"))) unsigned char g_task_mem[sizeof(Task)];
-alignas(pil::PilHal) __attribute__((section(".ccmbss"))) unsigned char g_hal_mem[sizeof(pil::PilHal)];
-alignas(sim::Plant) __attribute__((section(".ccmbss"))) unsigned char g_plant_mem[sizeof(sim::Plant)];
-alignas(Params<float>) __attribute__((section(".ccmbss"))) unsigned char g_params_mem[sizeof(Params<float>)];
+alignas(Task) __attribute__((section(".ccmram"))) unsigned char g_task_mem[sizeof(Task)];
+alignas(pil::PilHal) __attribute__((section(".ccmram"))) unsigned char g_hal_mem[sizeof(pil::PilHal)];
+alignas(sim::Plant) __attribute__((section(".ccmram"))) unsigned char g_plant_mem[sizeof(sim::Plant)];
+alignas(Params<float>) __attribute__((section(".ccmram"))) unsigned char g_params_mem[sizeof(Params<float>)];
 
 Task* g_task = nullptr;
 pil::PilHal* g_hal = nullptr;
