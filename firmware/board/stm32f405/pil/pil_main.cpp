@@ -67,9 +67,31 @@ struct IsrStats {
 };
 volatile IsrStats g_isr;
 
+// ControlTask::tick() cost under QEMU: DWT reads 0 there, but SysTick (CPU clock source, QEMU's
+// 168 MHz board clock) counts virtual time, and with -icount shift=0 virtual time advances
+// 1 ns per guest instruction; the calibration loop below gives the exact scale.
+struct TickCost {
+  std::uint32_t max_st = 0;
+  std::uint64_t sum_st = 0;
+};
+TickCost g_cost;
+inline std::uint32_t systick_now() { return hal::stm32f4::reg(hal::stm32f4::systick::CVR); }
+
+// Calibration: SysTick counts for a loop of exactly 3 x 30000 instructions (nop, subs, bne).
+std::uint32_t systick_per_90k_instructions() {
+  std::uint32_t n = 30000;
+  const std::uint32_t s0 = systick_now();
+  __asm__ volatile("1: nop\n subs %0, %0, #1\n bne 1b" : "+r"(n) : : "cc");
+  return (s0 - systick_now()) & 0xFFFFFFu;
+}
+
 void pil_step(std::uint32_t k) {
   const double t = double(k) * kPeriod;
+  const std::uint32_t s0 = systick_now();
   g_task->tick();
+  const std::uint32_t st = (s0 - systick_now()) & 0xFFFFFFu;  // down-counter
+  g_cost.sum_st += st;
+  if (st > g_cost.max_st) g_cost.max_st = st;
   const hal::ActuatorCommand& cmd = g_hal->last_command();
   const sim::PlantState& x = g_plant->state();
   if (k % kLogEvery == 0) {
@@ -115,6 +137,9 @@ int main() {
   fault_boot_check();
   const ClockInfo clk = clock_init();  // QEMU: RCC reads 0, every wait times out -> raw HSI
   dwt_init();
+  reg(systick::RVR) = 0xFFFFFFu;
+  reg(systick::CVR) = 0;
+  reg(systick::CSR) = systick::CSR_ENABLE | systick::CSR_CLKSOURCE_CPU;  // no interrupt
   {
     pil::Line l;
     l.str("PIL_BOOT clock_faults=").hex(clk.faults).str(" sysclk_hz=").u(clk.sysclk_hz)
@@ -147,6 +172,10 @@ int main() {
       .str(" max_cycles=").u(g_isr.max_cycles).str(" task_max_cycles=").u(s.max_cycles)
       .str(" sensor_faults=").u(s.imu_faults + s.pose_faults).str(" mode=").u(unsigned(g_task->mode()))
       .str(" watchdog_kicks=").u(g_hal->kicks()).str(" stack_used_bytes=").u(stack_used_bytes());
+  l.emit();
+  l.str("PIL_TICK_COST ControlTask::tick systick_max=").u(g_cost.max_st).str(" systick_mean=")
+      .u(g_cost.sum_st / kTicks).str(" calibration: 90000 instructions = ").u(systick_per_90k_instructions())
+      .str(" systick");
   l.emit();
   pil::sh_exit(0);
 }

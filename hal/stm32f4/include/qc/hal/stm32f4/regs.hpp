@@ -154,6 +154,10 @@ constexpr std::uint32_t AIRCR_KEY = 0x05FAu << 16, AIRCR_SYSRESETREQ = 1u << 2;
 namespace nvic {
 constexpr std::uint32_t ISER = 0xE000E100, ICER = 0xE000E180, ICPR = 0xE000E280, IPR = 0xE000E400;
 }
+namespace systick {
+constexpr std::uint32_t CSR = 0xE000E010, RVR = 0xE000E014, CVR = 0xE000E018;
+constexpr std::uint32_t CSR_ENABLE = 1u << 0, CSR_CLKSOURCE_CPU = 1u << 2;
+}  // namespace systick
 namespace dwt {
 constexpr std::uint32_t DEMCR = 0xE000EDFC, CTRL = 0xE0001000, CYCCNT = 0xE0001004, LAR = 0xE0001FB0;
 constexpr std::uint32_t DEMCR_TRCENA = 1u << 24, CTRL_CYCCNTENA = 1u << 0;
