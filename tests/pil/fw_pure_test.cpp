@@ -182,7 +182,21 @@ TEST(pil_arming, ArmsOnRisingEdgeOnlyWhenHealthy) {
   EXPECT_EQ(sm.step(healthy(false), 1), ArmState::Disarmed);  // request released
 }
 
-TEST(pil_arming, StaleLinkGoesIdleThenDisarms) {
+TEST(pil_arming, StaleLinkIsLeftToTheTasksDescent) {
+  ArmingStateMachine sm;
+  sm.step(healthy(false), 1);
+  EXPECT_EQ(sm.step([] { ArmingInputs i = healthy(true); i.link_ok = false; return i; }(), 1), ArmState::Disarmed)
+      << "no arming without the link";
+  sm.step(healthy(false), 1);
+  sm.step(healthy(true), 1);
+  ASSERT_EQ(sm.state(), ArmState::Armed);
+  ArmingInputs lost = healthy(true);
+  lost.link_ok = false;
+  for (int i = 0; i < 500; ++i) EXPECT_EQ(sm.step(lost, 1), ArmState::Armed);
+  EXPECT_EQ(sm.output(), MotorOutput::Command);  // the task's Descend drives the motors
+}
+
+TEST(pil_arming, ControlFailsafeGoesIdleThenDisarms) {
   ArmingConfig cfg;
   cfg.idle_ms = 100;
   ArmingStateMachine sm(cfg);
@@ -190,10 +204,10 @@ TEST(pil_arming, StaleLinkGoesIdleThenDisarms) {
   sm.step(healthy(true), 1);
   ASSERT_EQ(sm.state(), ArmState::Armed);
   ArmingInputs lost = healthy(true);
-  lost.link_ok = false;
+  lost.control_ok = false;
   EXPECT_EQ(sm.step(lost, 1), ArmState::FailsafeIdle);
   EXPECT_EQ(sm.output(), MotorOutput::Idle);
-  EXPECT_EQ(sm.step(healthy(true), 1), ArmState::Armed);  // link back within the idle time
+  EXPECT_EQ(sm.step(healthy(true), 1), ArmState::Armed);  // healthy again within the idle time
   sm.step(lost, 1);
   for (int i = 0; i < 99; ++i) sm.step(lost, 1);
   EXPECT_EQ(sm.state(), ArmState::FailsafeIdle);  // 99 ms idle

@@ -37,13 +37,11 @@ extern "C" void TIM2_IRQHandler() {
   control_timer_ack();
   const std::uint32_t c0 = dwt_cycles();
   if (g_task != nullptr) {
-    const ArmState s = g_hal->update_arming(g_task->mode() != qc::app::FlightMode::Failsafe);
+    const qc::app::FlightMode mode = g_task->mode();
+    const ArmState s = g_hal->update_arming(mode != qc::app::FlightMode::Failsafe);
     if (s == ArmState::Armed) {
-      if (g_task->mode() != qc::app::FlightMode::Armed) {
-        g_task->disarm();
-        g_task->arm();
-      }
-    } else if (g_task->mode() == qc::app::FlightMode::Armed) {
+      if (mode == qc::app::FlightMode::Disarmed) g_task->arm();  // a fresh arming only: Descend
+    } else if (mode != qc::app::FlightMode::Disarmed) {         // and Failsafe end by disarming
       g_task->disarm();
     }
     g_task->tick();  // outer loop every outer_divider-th call, inner loop every call

@@ -81,7 +81,10 @@ extern "C" __attribute__((noreturn)) void Reset_Handler() {
   // CCM clock is on after reset (CCMDATARAMEN reset value 1).
   for (std::uint32_t *s = &_sidata, *d = &_sdata; d < &_edata;) *d++ = *s++;
   for (std::uint32_t *s = &_siccmdata, *d = &_sccmdata; d < &_eccmdata;) *d++ = *s++;
+  // Linker-script symbols bound one region each; comparing them is the point (cppcheck cannot know).
+  // cppcheck-suppress comparePointers
   for (std::uint32_t* d = &_sbss; d < &_ebss;) *d++ = 0;
+  // cppcheck-suppress comparePointers
   for (std::uint32_t* d = &_sccmram; d < &_eccmram;) *d++ = 0;
   reg(scb::SHCSR) |= scb::SHCSR_MEMFAULTENA | scb::SHCSR_BUSFAULTENA | scb::SHCSR_USGFAULTENA;
   for (auto* f = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();

@@ -37,6 +37,7 @@ __attribute__((noinline)) void paint_stack() {
 }
 std::uint32_t stack_used_bytes() {
   const std::uint32_t* p = &_sstack;
+  // cppcheck-suppress comparePointers ; _sstack/_estack bound the one stack region (linker script)
   while (p < &_estack && *p == kStackPaint) ++p;
   return std::uint32_t(reinterpret_cast<std::uintptr_t>(&_estack) - reinterpret_cast<std::uintptr_t>(p));
 }

@@ -1,7 +1,10 @@
 // Arming state machine with failsafe (pure, host-testable; stepped once per control tick).
-//   Disarmed --arm request rising edge & healthy--> Armed
+//   Disarmed --arm request rising edge & healthy & link ok--> Armed
 //   Armed --kill--> Disarmed
-//   Armed --stale/bad link, IMU fault, control failsafe--> FailsafeIdle (motors at idle)
+//   Armed --IMU fault, control failsafe--> FailsafeIdle (motors at idle)
+//   A stale or bad pose link while Armed does not leave Armed here: the control task's own pose
+//   timeout (app/failsafe.hpp) flies the controlled descent, and its Failsafe comes back as
+//   control_ok = false.
 //   FailsafeIdle --healthy again within `recover_ms` & arm still requested--> Armed
 //   FailsafeIdle --after `idle_ms`, or kill--> Disarmed
 //   any --fault (hard fault record, clock fault in flight build, watchdog reset)--> Locked
@@ -35,13 +38,13 @@ class ArmingStateMachine {
   ArmState step(const ArmingInputs& in, std::uint32_t dt_ms) {
     const bool edge = in.arm_request && !last_request_;
     last_request_ = in.arm_request;
-    const bool healthy = in.link_ok && in.imu_ok && in.control_ok;
+    const bool healthy = in.imu_ok && in.control_ok;
     if (in.fault) state_ = ArmState::Locked;
     switch (state_) {
       case ArmState::Locked:
         break;
       case ArmState::Disarmed:
-        if (edge && healthy && !in.kill) state_ = ArmState::Armed;
+        if (edge && healthy && in.link_ok && !in.kill) state_ = ArmState::Armed;
         break;
       case ArmState::Armed:
         if (in.kill) state_ = ArmState::Disarmed;
@@ -51,7 +54,7 @@ class ArmingStateMachine {
       case ArmState::FailsafeIdle:
         idle_elapsed_ms_ += dt_ms;
         if (in.kill || !in.arm_request || idle_elapsed_ms_ >= cfg_.idle_ms) state_ = ArmState::Disarmed;
-        else if (healthy) state_ = ArmState::Armed;
+        else if (healthy && in.link_ok) state_ = ArmState::Armed;
         break;
     }
     return state_;
