@@ -28,3 +28,27 @@ add_executable(qc_fw_qemu_smoke main.cpp qemu_smoke.cpp $<TARGET_OBJECTS:qc_stm3
 target_link_libraries(qc_fw_qemu_smoke PRIVATE qc_app qc_hal_stm32f4)
 qc_set_warnings(qc_fw_qemu_smoke)
 qc_stm32_image(qc_fw_qemu_smoke LINKER_SCRIPT ${QC_LINKER_DIR}/stm32f405rg_qemu.ld)
+
+# Cycle-count bench image (tools/cycles/m4_cycles.py runs its bench_* entry points on a
+# Cortex-M4 instruction model; docs/cycles.md). The app and core sources are compiled into the
+# target itself so QC_FAST_MATH is set here, independent of qc_core's own definition:
+#   qc_fw_bench        QC_FAST_MATH=1 (fast kernels)   qc_fw_bench_naive  QC_FAST_MATH=0 (libm)
+# -g only adds debug sections (addr2line for the coverage report); the code is unchanged.
+foreach(variant IN ITEMS fast naive)
+  if(variant STREQUAL "fast")
+    set(bench_target qc_fw_bench)
+    set(bench_fast 1)
+  else()
+    set(bench_target qc_fw_bench_naive)
+    set(bench_fast 0)
+  endif()
+  add_executable(${bench_target} bench/bench_main.cpp ${PROJECT_SOURCE_DIR}/firmware/app/src/control_task.cpp
+                 ${PROJECT_SOURCE_DIR}/firmware/core/src/instantiate.cpp $<TARGET_OBJECTS:qc_stm32f405_startup>)
+  target_include_directories(${bench_target} PRIVATE ${PROJECT_SOURCE_DIR}/firmware/app/include
+                             ${PROJECT_SOURCE_DIR}/firmware/core/include)
+  target_link_libraries(${bench_target} PRIVATE qc_hal_api qc_hal_stm32f4 Eigen3::Eigen)
+  target_compile_definitions(${bench_target} PRIVATE QC_FAST_MATH=${bench_fast} EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE)
+  target_compile_options(${bench_target} PRIVATE -g)
+  qc_set_warnings(${bench_target})
+  qc_stm32_image(${bench_target} LINKER_SCRIPT ${QC_LINKER_DIR}/stm32f405rg.ld)
+endforeach()
