@@ -422,7 +422,10 @@ class Analysis:
         tot[0] += len(it_pending)
         tot[1] += len(it_pending)
         ctl = [blocks.get("outer_step", [0, 0]), blocks.get("inner_step", [0, 0])]
-        if ctl[0][1] or ctl[1][1]:
+        if not (ctl[0][1] or ctl[1][1]) and any(b in blocks for b in STEP_BLOCKS):
+            # a bench_step run (outer_step/inner_step inlined into the entry): the rest is the glue
+            blocks["step_rest"] = [tot[p] - sum(blocks.get(b, [0, 0])[p] for b in STEP_BLOCKS) for p in (0, 1)]
+        elif ctl[0][1] or ctl[1][1]:
             # the rest of the step (command filter, motor model, glue) and the ISR overhead
             blocks["step_rest"] = [ctl[0][p] + ctl[1][p] - sum(blocks.get(b, [0, 0])[p] for b in STEP_BLOCKS)
                                    for p in (0, 1)]
@@ -721,7 +724,7 @@ def block_table(summary, pname):
         o, p = b.get(key, [0, 0])
         rows.append((label, o, p))
     o, p = b.get("step_rest", [0, 0])
-    rows.append(("rest of the step (command filters, motor model, Eigen glue)", o, p))
+    rows.append(("rest of the step (command filters, motor model, glue, input copy)", o, p))
     rows.append(("**full control step** (outer_step + inner_step)", d["step"]["opt"], d["step"]["pess"]))
     o, p = bt.get("isr_overhead", [0, 0])
     rows.append(("ISR overhead (tick minus the two steps: estimator, trajectory, failsafe, telemetry)", o, p))
@@ -782,7 +785,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     ap.add_argument("--elf", required=True, help="bench ELF (qc_fw_bench.elf)")
     ap.add_argument("--naive-elf", help="second bench ELF (QC_FAST_MATH=0) for the naive column")
-    ap.add_argument("--quick", action="store_true", help="shorter sweep (ctest)")
+    ap.add_argument("--name", default=None, help="variant name for --elf in the output (default fast/bench)")
+    ap.add_argument("--quick", action="store_true", help="shorter sweep (no long failsafe sequences, fewer random states)")
     ap.add_argument("--coverage", action="store_true", help="print the coverage report")
     ap.add_argument("--json", help="write the summary here")
     ap.add_argument("--markdown", help="write the per-block tables here")
@@ -793,7 +797,7 @@ def main():
     variants = []
     if a.naive_elf:
         variants.append(("naive", a.naive_elf))
-    variants.append(("fast" if a.naive_elf else "bench", a.elf))
+    variants.append((a.name or ("fast" if a.naive_elf else "bench"), a.elf))
     for v, path in variants:
         res, cov = sweep(path, a.quick, a.coverage or bool(a.coverage_out))
         summaries[v] = summarize(res)
