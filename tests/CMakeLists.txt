@@ -11,7 +11,7 @@ function(qc_add_gtest name)
 endfunction()
 
 # Each suite lives in its own folder with a CMakeLists.txt.
-foreach(sub unit sil cli static baselines pil fuzz)
+foreach(sub unit sil cli static baselines pil fuzz cycles bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

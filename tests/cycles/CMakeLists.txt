@@ -1,0 +1,67 @@
+# tests/cycles: worst-case cycle gates of the cross-compiled control code (docs/cycles.md).
+# The bench images (qc_fw_bench: QC_FAST_MATH=1, qc_fw_bench_naive: QC_FAST_MATH=0) run on a
+# Cortex-M4 instruction model (tools/cycles/m4_cycles.py, Unicorn + Capstone), priced with the
+# Cortex-M4 TRM tables. Gates: pessimistic worst case of the full control step and of the ISR
+# body within tests/cycles/budget.json, and no figure more than 5 % above tests/cycles/baseline.json.
+# Registered only if the arm toolchain and /usr/bin/python3 with unicorn and capstone exist.
+if(QC_ARM_TOOLCHAIN_DIR)
+  find_program(QC_CYC_ARM_GXX arm-none-eabi-g++ HINTS ${QC_ARM_TOOLCHAIN_DIR} NO_DEFAULT_PATH)
+else()
+  find_program(QC_CYC_ARM_GXX arm-none-eabi-g++)
+endif()
+set(QC_CYCLES_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-unicorn and python3-capstone")
+set(have_py FALSE)
+if(EXISTS ${QC_CYCLES_PYTHON})
+  execute_process(COMMAND ${QC_CYCLES_PYTHON} -c "import unicorn, capstone" RESULT_VARIABLE py_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(py_rc EQUAL 0)
+    set(have_py TRUE)
+  endif()
+endif()
+if(NOT QC_CYC_ARM_GXX OR NOT have_py)
+  message(STATUS "tests/cycles: arm-none-eabi-g++ or ${QC_CYCLES_PYTHON} with unicorn+capstone not found: cycle gates not registered")
+  return()
+endif()
+
+# The host build cross-builds the two bench images itself (as tests/pil does for the PIL image).
+include(ExternalProject)
+set(QC_CYC_FW_DIR ${CMAKE_BINARY_DIR}/cycles-firmware)
+set(QC_CYC_ELF_FAST ${QC_CYC_FW_DIR}/bin/qc_fw_bench.elf)
+set(QC_CYC_ELF_NAIVE ${QC_CYC_FW_DIR}/bin/qc_fw_bench_naive.elf)
+ExternalProject_Add(qc_cycles_firmware
+  SOURCE_DIR ${PROJECT_SOURCE_DIR}
+  BINARY_DIR ${QC_CYC_FW_DIR}
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
+             -DCMAKE_BUILD_TYPE=Release -DQC_ARM_TOOLCHAIN_DIR=${QC_ARM_TOOLCHAIN_DIR}
+  BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target qc_fw_bench qc_fw_bench_naive
+  INSTALL_COMMAND ""
+  BUILD_ALWAYS ON
+  BUILD_BYPRODUCTS ${QC_CYC_ELF_FAST} ${QC_CYC_ELF_NAIVE})
+# A target in the default build, so `cmake --build --preset host` builds the images.
+add_custom_target(qc_cycles_images ALL DEPENDS qc_cycles_firmware)
+
+set(tool ${PROJECT_SOURCE_DIR}/tools/cycles/m4_cycles.py)
+set(check ${PROJECT_SOURCE_DIR}/tools/cycles/check_cycles.py)
+set(budget ${CMAKE_CURRENT_SOURCE_DIR}/budget.json)
+set(baseline ${CMAKE_CURRENT_SOURCE_DIR}/baseline.json)
+foreach(variant fast naive)
+  if(variant STREQUAL "fast")
+    set(elf ${QC_CYC_ELF_FAST})
+  else()
+    set(elf ${QC_CYC_ELF_NAIVE})
+  endif()
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/cycles_${variant}.json)
+  add_test(NAME cycles_gate_${variant}
+    COMMAND ${CMAKE_COMMAND} -DPY=${QC_CYCLES_PYTHON} -DTOOL=${tool} -DCHECK=${check} -DELF=${elf}
+            -DVARIANT=${variant} -DOUT=${out} -DBUDGET=${budget} -DBASELINE=${baseline}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cycles.cmake)
+  set_tests_properties(cycles_gate_${variant} PROPERTIES TIMEOUT 120 LABELS cycles
+                       FIXTURES_SETUP cycles_${variant}_json)
+  # The checker must fail on a rise: the same measurement against the baseline scaled by 0.9
+  # (every figure then looks ~11 % higher than the baseline).
+  add_test(NAME cycles_checker_catches_rise_${variant}
+    COMMAND ${QC_CYCLES_PYTHON} ${check} --measured ${out} --variant ${variant} --baseline ${baseline}
+            --doctor-baseline 0.9)
+  set_tests_properties(cycles_checker_catches_rise_${variant} PROPERTIES WILL_FAIL TRUE LABELS cycles
+                       FIXTURES_REQUIRED cycles_${variant}_json)
+endforeach()
