@@ -585,6 +585,15 @@ def block_cases():
               [50, -50, 30, 9.81], [0, 0, 0, 0], [0, 0, 0, 1e3], [NAN, INF, -INF, NAN], [1e4, 1e4, 1e4, 1e3],
               [-3e3, 2e3, 500, 5]):
         out.append(("bench_blk_mixer", dict(u_mix=u)))
+    rnd = random.Random(7)
+    for k in range(40):  # every sign combination of roll/pitch/yaw, magnitudes over 8 decades
+        u = [rnd.choice([-1, 1]) * 10 ** rnd.uniform(-2, 4.5) for _ in range(3)] + [10 ** rnd.uniform(-1, 3)]
+        if k % 5 == 0:
+            u[rnd.randrange(3)] = 0.0
+        out.append(("bench_blk_mixer", dict(u_mix=u)))
+    for k in range(20):
+        ut = [rnd.choice([-1, 1]) * 10 ** rnd.uniform(-2, 3) for _ in range(3)]
+        out.append(("bench_blk_eq39", dict(u_thrust=ut, psi=rnd.uniform(-10, 10))))
     for ut, psi in (([0, 0, 9.81], 0.3), ([0, 0, -5], 1.0), ([80, 80, 5], -2.0), ([NAN, INF, NAN], NAN),
                     ([1e4, 0, 1e4], 7.0), ([0, 0, 0], -7.0)):
         out.append(("bench_blk_eq39", dict(u_thrust=ut, psi=psi)))
@@ -672,6 +681,24 @@ def tick_sequences(pinfo, quick):
                                            ("tick", nan_e), ("tick", dict(ok, gyro=[INF, -INF, NAN], pose_vel=[NAN] * 3))]))
     seqs.append(("implausible samples", [("arm", None), ("tick", ok), ("tick", dict(ok, gyro=[40, 0, 0])),
                                          ("tick", dict(ok, pose_euler=[1.5, 0, 0])), ("tick", dict(ok, pose_vel=[60, 0, 0]))]))
+    # one implausible component at a time (each component's range check), and gyro samples that
+    # repeat in some components only (the stuck-sensor comparison)
+    imp = [("arm", None), ("tick", ok)]
+    for k in range(3):
+        g = [0.01, -0.02, 0.03]
+        g[k] = -40.0
+        imp.append(("tick", dict(ok, gyro=g)))
+        for key, big in (("pose_pos", 2e3), ("pose_vel", -60.0)):
+            v = [0.0, 1.0, 0.0] if key == "pose_pos" else [1.0, 0.0, 3.0]
+            v[k] = big
+            imp.append(("tick", dict(ok, **{key: v})))
+        e = [0.0, 0.0, PI / 3]
+        if k < 2:
+            e[k] = -1.5
+            imp.append(("tick", dict(ok, pose_euler=e)))
+    for g in ([0.01, -0.02, 0.03], [0.01, -0.05, 0.03], [0.01, -0.05, 0.07], [0.02, -0.05, 0.07]):
+        imp.append(("tick", dict(ok, gyro=g)))
+    seqs.append(("implausible components / partial repeats", imp))
     seqs.append(("pose jump (gate)", [("arm", None), ("tick", ok), ("tick", dict(ok, pose_pos=[5, 5, 5]))]))
     seqs.append(("stale samples (dead reckoning)", [("arm", None), ("tick", ok),
                                                      ("tick", dict(ok, imu_fresh=0, pose_fresh=0)),

@@ -1,0 +1,57 @@
+// Host benchmarks (Google Benchmark): the control step and SIL throughput. Figures only, no
+// pass/fail on wall-clock time (ctest runs a short version and prints them). docs/cycles.md.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "qc/core/controller.hpp"
+#include "qc/core/params.hpp"
+#include "qc/core/trajectory.hpp"
+#include "qc/sim/sil.hpp"
+
+namespace {
+
+// Full control step (outer_step + inner_step), float core, on a state moving along the helix.
+template <class T> void BM_ControlStep(benchmark::State& state, bool paper) {
+  const qc::Params<T> p = paper ? qc::paper_params<T>() : qc::flight_params<T>();
+  const T inner = paper ? T(16000) : T(1000), outer = paper ? T(1000) : T(250);
+  qc::Controller<T> ctrl(p, inner, outer);
+  qc::State<T> x;
+  double t = 0;
+  for (auto _ : state) {
+    const qc::Reference<T> r = qc::trajectory_at(p.trajectory, t);
+    x.pos = r.pos + qc::Vec3<T>::Constant(T(0.1) * T(std::sin(t)));
+    x.vel = r.vel;
+    x.euler = qc::Vec3<T>(T(0.05) * T(std::cos(3 * t)), T(-0.04), r.yaw + T(0.1));
+    x.euler_rate = qc::Vec3<T>(T(0.3) * T(std::sin(5 * t)), T(0.1), T(0));
+    ctrl.outer_step(x, r);
+    benchmark::DoNotOptimize(ctrl.inner_step(x, r));
+    t += 1e-3;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_ControlStep<float>, flight_float, false);
+BENCHMARK_CAPTURE(BM_ControlStep<float>, paper_float, true);
+BENCHMARK_CAPTURE(BM_ControlStep<double>, flight_double, false);
+
+// SIL throughput: scenario 2, flight parameters, rotor actuators, RK4 at plant_dt_s = 1e-4
+// (10 kHz), 1 kHz control. Reported as simulated seconds per wall second (sim_s_per_s).
+void BM_SilScenario2(benchmark::State& state) {
+  qc::sim::SilConfig cfg;
+  cfg.scenario = 2;
+  cfg.params = "flight";
+  cfg.duration_s = double(state.range(0));
+  cfg.log_rate_hz = 0;
+  double sim_s = 0;
+  for (auto _ : state) {
+    const qc::sim::SilSummary s = qc::sim::run_sil(cfg);
+    benchmark::DoNotOptimize(s.pos_rms);
+    sim_s += cfg.duration_s;
+  }
+  state.counters["sim_s_per_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SilScenario2)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
