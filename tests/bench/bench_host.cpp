@@ -12,7 +12,7 @@
 namespace {
 
 // Full control step (outer_step + inner_step), float core, on a state moving along the helix.
-template <class T> void BM_ControlStep(benchmark::State& state, bool paper) {
+template <class T> void control_step(benchmark::State& state, bool paper) {
   const qc::Params<T> p = paper ? qc::paper_params<T>() : qc::flight_params<T>();
   const T inner = paper ? T(16000) : T(1000), outer = paper ? T(1000) : T(250);
   qc::Controller<T> ctrl(p, inner, outer);
@@ -30,9 +30,11 @@ template <class T> void BM_ControlStep(benchmark::State& state, bool paper) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(BM_ControlStep<float>, flight_float, false);
-BENCHMARK_CAPTURE(BM_ControlStep<float>, paper_float, true);
-BENCHMARK_CAPTURE(BM_ControlStep<double>, flight_double, false);
+void BM_ControlStepFloat(benchmark::State& state, bool paper) { control_step<float>(state, paper); }
+void BM_ControlStepDouble(benchmark::State& state, bool paper) { control_step<double>(state, paper); }
+BENCHMARK_CAPTURE(BM_ControlStepFloat, flight, false);
+BENCHMARK_CAPTURE(BM_ControlStepFloat, paper, true);
+BENCHMARK_CAPTURE(BM_ControlStepDouble, flight, false);
 
 // SIL throughput: scenario 2, flight parameters, rotor actuators, RK4 at plant_dt_s = 1e-4
 // (10 kHz), 1 kHz control. Reported as simulated seconds per wall second (sim_s_per_s).
