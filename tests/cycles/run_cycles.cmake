@@ -3,7 +3,7 @@
 if(NOT EXISTS ${ELF})
   message(FATAL_ERROR "bench image ${ELF} missing (build the host tree first)")
 endif()
-execute_process(COMMAND ${PY} ${TOOL} --elf ${ELF} --name ${VARIANT} --json ${OUT}
+execute_process(COMMAND ${PY} ${TOOL} --elf ${ELF} --name ${VARIANT} --quick --json ${OUT}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "m4_cycles.py failed (${rc})")
