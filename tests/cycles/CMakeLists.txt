@@ -65,3 +65,8 @@ foreach(variant fast naive)
   set_tests_properties(cycles_checker_catches_rise_${variant} PROPERTIES WILL_FAIL TRUE LABELS cycles
                        FIXTURES_REQUIRED cycles_${variant}_json)
 endforeach()
+
+# The pricing itself, on hand-written Thumb-2 snippets with known TRM cycle counts.
+add_test(NAME cycles_model_selftest
+  COMMAND ${QC_CYCLES_PYTHON} ${PROJECT_SOURCE_DIR}/tools/cycles/selftest.py ${CMAKE_CURRENT_BINARY_DIR}/selftest)
+set_tests_properties(cycles_model_selftest PROPERTIES TIMEOUT 60 LABELS cycles)
