@@ -27,7 +27,7 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
 set(_qc_cpu "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
 set(CMAKE_C_FLAGS_INIT   "${_qc_cpu} -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${_qc_cpu} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -DEIGEN_NO_DEBUG -DNDEBUG")
+set(CMAKE_CXX_FLAGS_INIT "${_qc_cpu} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -fno-math-errno -DEIGEN_NO_DEBUG -DNDEBUG")
 set(CMAKE_C_FLAGS_INIT "${CMAKE_C_FLAGS_INIT} -DNDEBUG")
 set(CMAKE_ASM_FLAGS_INIT "${_qc_cpu} -x assembler-with-cpp")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${_qc_cpu} --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections")

@@ -1,9 +1,15 @@
-# qc_core: the pure control laws (header templates + explicit instantiation for float/double).
-add_library(qc_core STATIC core/src/instantiate.cpp)
-target_include_directories(qc_core PUBLIC core/include)
-target_link_libraries(qc_core PUBLIC Eigen3::Eigen)
+# qc_core_headers: the laws' headers (what the plant may include for data records such as
+# Airframe); qc_core: the laws compiled, float and double instantiated once.
+option(QC_FAST_MATH "float laws use the bounded-time kernels of fast_math.hpp (OFF: libm)" ON)
+add_library(qc_core_headers INTERFACE)
+target_include_directories(qc_core_headers INTERFACE core/include)
+target_link_libraries(qc_core_headers INTERFACE Eigen3::Eigen)
 # No heap in the core: Eigen asserts on any dynamic allocation.
-target_compile_definitions(qc_core PUBLIC EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE)
+target_compile_definitions(qc_core_headers INTERFACE EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE)
+
+add_library(qc_core STATIC core/src/instantiate.cpp)
+target_link_libraries(qc_core PUBLIC qc_core_headers)
+target_compile_definitions(qc_core PUBLIC QC_FAST_MATH=$<BOOL:${QC_FAST_MATH}>)
 qc_set_warnings(qc_core)
 
 # qc_app: the control task (ISR body) on top of the HAL interface.

@@ -42,7 +42,7 @@ T attitude_control_channel(const AttitudeNftsmcParams<T>& p, T lambda, T rho, T 
                            T ref_acc, T d_hat) {
   const T s_b = clamp(s, -p.s_limit, p.s_limit);
   const T base = std::max(std::fabs(edot), p.edot_floor);
-  const T gain = std::pow(base, T(1) - p.gamma) / (lambda * p.gamma);
+  const T gain = m::pow(base, T(1) - p.gamma) / (lambda * p.gamma);
   const T u = (reaching_law(p.reach, s_b) - edot) * gain - drift + ref_acc - rho * s_b - d_hat;
   return finite_clamp(u, p.output_limit);
 }

@@ -19,10 +19,11 @@ template <class T> struct EstimatorParams {
 
 // W(phi, theta)^-1: Euler rates from body rates.
 template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<T>& pqr, T cos_theta_min) {
-  const T sf = std::sin(euler(0)), cf = std::cos(euler(0));
-  T ct = std::cos(euler(1));
+  T sf, cf, st, ct;
+  m::sincos(wrap_pi(euler(0)), sf, cf);
+  m::sincos(wrap_pi(euler(1)), st, ct);
   ct = ct >= T(0) ? std::fmax(ct, cos_theta_min) : std::fmin(ct, -cos_theta_min);
-  const T tt = std::sin(euler(1)) / ct;
+  const T tt = st / ct;
   return Vec3<T>(pqr(0) + sf * tt * pqr(1) + cf * tt * pqr(2), cf * pqr(1) - sf * pqr(2),
                  (sf * pqr(1) + cf * pqr(2)) / ct);
 }

@@ -2,14 +2,42 @@
 #pragma once
 #include <cmath>
 
+#include "qc/core/fast_math.hpp"
+
+// QC_FAST_MATH = 1 (default): float calls in the laws go to the bounded-time kernels of
+// fast_math.hpp; 0: to libm. Double (the host reference) always uses libm.
+#ifndef QC_FAST_MATH
+#define QC_FAST_MATH 1
+#endif
+
 namespace qc {
+
+// The transcendental functions the laws call, one place to switch implementation.
+namespace m {
+template <class T> inline T pow(T x, T r) { return std::pow(x, r); }
+template <class T> inline T exp(T x) { return std::exp(x); }
+template <class T> inline T asin(T x) { return std::asin(x); }
+template <class T> inline T atan2(T y, T x) { return std::atan2(y, x); }
+template <class T> inline void sincos(T a, T& s, T& c) {
+  s = std::sin(a);
+  c = std::cos(a);
+}
+#if QC_FAST_MATH
+inline float pow(float x, float r) { return fast::fast_pow(x, r); }
+inline float exp(float x) { return fast::fast_exp(x); }
+inline float asin(float x) { return fast::fast_asin(x); }
+inline float atan2(float y, float x) { return fast::fast_atan2(y, x); }
+inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
+#endif
+}  // namespace m
+
 
 template <class T> constexpr T kPi = T(3.14159265358979323846);
 
 template <class T> inline T sgn(T x) { return x > T(0) ? T(1) : (x < T(0) ? T(-1) : T(0)); }
 
 // sig^r(x) = |x|^r sgn(x), the signed power used throughout the paper.
-template <class T> inline T sig(T x, T r) { return sgn(x) * std::pow(std::fabs(x), r); }
+template <class T> inline T sig(T x, T r) { return sgn(x) * m::pow(std::fabs(x), r); }
 
 template <class T> inline T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
@@ -19,12 +47,14 @@ template <class T> inline T sat(T s, T width) {
   return clamp(s / width, T(-1), T(1));
 }
 
-// Wrap an angle to [-pi, pi).
+// Wrap an angle to [-pi, pi) in bounded time (one floor; no fmod loop). Non-finite -> 0.
 template <class T> inline T wrap_pi(T a) {
   if (!std::isfinite(a)) return T(0);
-  a = std::fmod(a + kPi<T>, T(2) * kPi<T>);
-  if (a < T(0)) a += T(2) * kPi<T>;
-  return a - kPi<T>;
+  const T two_pi = T(2) * kPi<T>;
+  T w = a - two_pi * std::floor((a + kPi<T>) / two_pi);
+  if (w >= kPi<T>) w -= two_pi;  // rounding at the upper edge
+  if (w < -kPi<T>) w = -kPi<T>;
+  return w;
 }
 
 // NaN/Inf are replaced by `fallback`; finite values are clamped to [-limit, limit].

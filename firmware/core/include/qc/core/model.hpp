@@ -1,5 +1,6 @@
 // The corrected quadrotor model of Eq.(1)-(2): airframe constants, a1..a9, f(X2).
 #pragma once
+#include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
 namespace qc {
@@ -54,11 +55,10 @@ template <class T> Vec3<T> position_drift(const ModelCoefficients<T>& c, const V
 
 // Eq.(2): [Ux Uy Uz] = thrust direction(phi, theta, psi) * U4, with the corrected x/y terms.
 template <class T> Vec3<T> thrust_direction(const Vec3<T>& euler) {
-  using std::cos;
-  using std::sin;
-  const T cf = cos(euler(0)), sf = sin(euler(0));
-  const T ct = cos(euler(1)), st = sin(euler(1));
-  const T cp = cos(euler(2)), sp = sin(euler(2));
+  T sf, cf, st, ct, sp, cp;
+  m::sincos(wrap_pi(euler(0)), sf, cf);
+  m::sincos(wrap_pi(euler(1)), st, ct);
+  m::sincos(wrap_pi(euler(2)), sp, cp);
   return Vec3<T>(cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct);
 }
 

@@ -54,8 +54,8 @@ T position_control_axis(const PositionNftsmcParams<T>& p, T v1, T v2, T tau, T e
                         T drift, T ref_acc, T d_hat, T limit) {
   const T g1 = p.p, g2 = position_exponent_epsdot(p);
   const T base = std::max(std::fabs(epsdot), p.epsdot_floor);
-  const T gain = std::pow(base, T(1) - g2) / (v2 * g2);
-  const T bracket = -eps - epsdot - v1 * g1 * std::pow(std::fabs(eps), g1 - T(1)) * epsdot;
+  const T gain = m::pow(base, T(1) - g2) / (v2 * g2);
+  const T bracket = -eps - epsdot - v1 * g1 * m::pow(std::fabs(eps), g1 - T(1)) * epsdot;
   const T u = bracket * gain - tau * s - drift - d_hat + ref_acc;
   return finite_clamp(u, limit);
 }

@@ -19,9 +19,9 @@ template <class T> T reaching_law(const ReachingLawParams<T>& p, T s) {
   const T abs_s = std::fabs(s);
   const T delta = abs_s - T(1);
   const T sw = sat(s, p.boundary_layer);
-  const T far = T(2) * p.k1 / (T(1) + std::exp(-p.c1 * delta));
-  const T near = T(2) * p.k2 / (T(1) + std::exp(p.c2 * delta));
-  return -(far * std::pow(abs_s, p.alpha) + near * std::pow(abs_s, p.beta)) * sw;
+  const T far = T(2) * p.k1 / (T(1) + m::exp(-p.c1 * delta));
+  const T near = T(2) * p.k2 / (T(1) + m::exp(p.c2 * delta));
+  return -(far * m::pow(abs_s, p.alpha) + near * m::pow(abs_s, p.beta)) * sw;
 }
 
 }  // namespace qc

@@ -37,7 +37,9 @@ ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionParams<T>& p, c
     out.uz_floored = true;
   }
   const T horiz = std::sqrt(ux * ux + uy * uy);
-  const T horiz_max = uz * std::tan(p.tilt_max);
+  T st, ct;
+  m::sincos(p.tilt_max, st, ct);
+  const T horiz_max = uz * st / ct;
   if (horiz > horiz_max) {
     const T k = horiz_max / horiz;
     ux *= k;
@@ -52,10 +54,11 @@ ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionParams<T>& p, c
     uz *= k;
     u4 = p.u4_max;
   }
-  const T sp = std::sin(wrap_pi(psi)), cp = std::cos(wrap_pi(psi));
+  T sp, cp;
+  m::sincos(wrap_pi(psi), sp, cp);
   out.u4 = u4;
-  out.phi_d = std::asin(clamp((ux * sp - uy * cp) / u4, T(-1), T(1)));
-  out.theta_d = std::atan((ux * cp + uy * sp) / uz);
+  out.phi_d = m::asin(clamp((ux * sp - uy * cp) / u4, T(-1), T(1)));
+  out.theta_d = m::atan2(ux * cp + uy * sp, uz);  // = atan(./uz) since uz >= uz_min > 0
   out.u_used = Vec3<T>(ux, uy, uz);
   return out;
 }

@@ -2,6 +2,7 @@
 #pragma once
 #include <cmath>
 
+#include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
 namespace qc {
@@ -17,7 +18,8 @@ template <class T> struct TrajectoryParams {
   Vec3<T> hover_point = Vec3<T>::Zero();
 };
 
-// The angle omega t is wrapped before sin/cos so the cost stays bounded for long flights.
+// The phase omega t is reduced in double (one floor: bounded cost, exact enough for days of
+// flight), then sin/cos run in T through m::sincos.
 template <class T> Reference<T> trajectory_at(const TrajectoryParams<T>& p, double t_s) {
   Reference<T> r;
   r.yaw = p.yaw;
@@ -26,8 +28,10 @@ template <class T> Reference<T> trajectory_at(const TrajectoryParams<T>& p, doub
     return r;
   }
   const double two_pi = 6.283185307179586;
-  const double phase = std::fmod(double(p.omega) * t_s, two_pi);
-  const T s = T(std::sin(phase)), c = T(std::cos(phase));
+  const double wt = double(p.omega) * t_s;
+  const T phase = T(wt - two_pi * std::floor(wt / two_pi + 0.5));  // in [-pi, pi]
+  T s, c;
+  m::sincos(phase, s, c);
   const T w = p.omega, a = p.radius;
   r.pos = Vec3<T>(a * s, a * c, T(double(p.climb_rate) * t_s));
   r.vel = Vec3<T>(a * w * c, -a * w * s, p.climb_rate);
