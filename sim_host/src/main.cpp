@@ -13,7 +13,8 @@
 namespace {
 
 const char* kUsage =
-    "usage: sim_host [--scenario 1|2|3] [--params paper|flight] [--controller nftsmc]\n"
+    "usage: sim_host [--scenario 1|2|3] [--params paper|flight]\n"
+    "                [--controller nftsmc|ibs-smc|smc|smc+ndo]\n"
     "                [--actuators ideal|rotors] [--rate-inner HZ] [--rate-outer HZ]\n"
     "                [--duration S] [--seed K] [--plant-dt S] [--log-rate HZ]\n"
     "                [--scalar float|double] [--out DIR]\n";
@@ -53,7 +54,8 @@ int main(int argc, char** argv) {
         if (v != "paper" && v != "flight") throw std::invalid_argument("--params must be paper or flight");
         cfg.params = v;
       } else if (flag == "--controller") {
-        if (v != "nftsmc") throw std::invalid_argument("--controller must be nftsmc");
+        if (v != "nftsmc" && v != "ibs-smc" && v != "smc" && v != "smc+ndo")
+          throw std::invalid_argument("--controller must be nftsmc, ibs-smc, smc or smc+ndo");
         cfg.controller = v;
       } else if (flag == "--actuators") {
         if (v != "ideal" && v != "rotors") throw std::invalid_argument("--actuators must be ideal or rotors");

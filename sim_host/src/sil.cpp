@@ -18,7 +18,8 @@ template <class T> Params<T> params_by_name(const std::string& name) {
 }
 
 struct Accumulator {
-  std::array<double, 3> pos_sq{}, pos_max{}, att_sq{};
+  std::array<double, 3> pos_sq{}, pos_max{}, att_sq{}, pos_abs{}, att_abs{}, att_max{};
+  std::array<double, 4> u_sq{};
   std::array<double, 6> ndo_sq{};
   std::uint64_t n = 0, saturated = 0, total = 0;
   double last_unsettled_t = 0;
@@ -33,8 +34,11 @@ bool finite_state(const PlantState& x) {
 }
 
 template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& sink) {
-  if (cfg.controller != "nftsmc") throw std::invalid_argument("unknown controller '" + cfg.controller + "'");
-  const Params<T> params = params_by_name<T>(cfg.params);
+  ControllerKind kind{};
+  if (!controller_kind_from_name(cfg.controller.c_str(), &kind))
+    throw std::invalid_argument("unknown controller '" + cfg.controller + "' (nftsmc|ibs-smc|smc|smc+ndo)");
+  Params<T> params = params_by_name<T>(cfg.params);
+  params.controller = kind;
   const double inner = cfg.rate_inner_hz > 0 ? cfg.rate_inner_hz : double(params.inner_rate_hz);
   const double outer = cfg.rate_outer_hz > 0 ? cfg.rate_outer_hz : double(params.outer_rate_hz);
   if (!(inner >= 50 && inner <= 100000)) throw std::invalid_argument("--rate-inner must be in [50, 100000] Hz");
@@ -94,6 +98,7 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     const bool sat = (rec.saturation & mask) != 0;
     ++acc.total;
     acc.saturated += sat ? 1 : 0;
+    for (int i = 0; i < 4; ++i) acc.u_sq[i] += double(rec.u_cmd[i]) * double(rec.u_cmd[i]);
     const double en = std::sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]);
     if (!(en <= cfg.settling_tolerance_m)) acc.last_unsettled_t = t;
     if (t >= sum.window[0] && t <= sum.window[1]) {
@@ -102,6 +107,9 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
         acc.pos_sq[i] += ep[i] * ep[i];
         acc.pos_max[i] = std::max(acc.pos_max[i], std::fabs(ep[i]));
         acc.att_sq[i] += ea[i] * ea[i];
+        acc.pos_abs[i] += std::fabs(ep[i]);
+        acc.att_abs[i] += std::fabs(ea[i]);
+        acc.att_max[i] = std::max(acc.att_max[i], std::fabs(ea[i]));
       }
       for (int i = 0; i < 6; ++i) {
         const double e = double(rec.d_hat[i]) - d[i];
@@ -152,7 +160,11 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     sum.pos_rms[i] = std::sqrt(acc.pos_sq[i] / n);
     sum.pos_max[i] = acc.pos_max[i];
     sum.att_rms[i] = std::sqrt(acc.att_sq[i] / n);
+    sum.pos_iae[i] = acc.pos_abs[i] * period;
+    sum.att_iae[i] = acc.att_abs[i] * period;
+    sum.att_max[i] = acc.att_max[i];
   }
+  for (int i = 0; i < 4; ++i) sum.u_effort[i] = acc.u_sq[i] * period;
   for (int i = 0; i < 6; ++i) sum.ndo_rms[i] = std::sqrt(acc.ndo_sq[i] / n);
   sum.saturation_fraction = double(acc.saturated) / double(std::max<std::uint64_t>(acc.total, 1));
   sum.settling_time_s = acc.last_unsettled_t + period >= cfg.duration_s ? -1 : acc.last_unsettled_t + period;

@@ -12,7 +12,7 @@ namespace qc::sim {
 struct SilConfig {
   int scenario = 2;
   std::string params = "flight";     // paper | flight
-  std::string controller = "nftsmc";
+  std::string controller = "nftsmc";  // nftsmc | ibs-smc | smc | smc+ndo
   ActuatorMode actuators = ActuatorMode::Rotors;
   double rate_inner_hz = 0;          // 0: the parameter set's default
   double rate_outer_hz = 0;
@@ -43,6 +43,8 @@ struct SilSummary {
   double rate_inner_hz = 0, rate_outer_hz = 0;
   std::array<double, 2> window{};
   std::array<double, 3> pos_rms{}, pos_max{}, att_rms{};
+  std::array<double, 3> pos_iae{}, att_iae{}, att_max{};  // IAE = integral |e| dt over the window
+  std::array<double, 4> u_effort{};  // integral U_i^2 dt (U1..U4 commanded) over the whole flight
   std::array<double, 6> ndo_rms{};
   double saturation_fraction = 0;
   double settling_time_s = -1;  // -1: never settled

@@ -1,7 +1,10 @@
 // The cascaded NDO + NFTSMC controller: outer loop (position NDO, position law, Eq.(39)) at a
 // divided rate, inner loop (command filter, attitude NDO, attitude law, mixer) every tick.
+// Params::controller picks the laws at run time (a switch, no virtuals): the paper's NFTSMC or
+// the baselines SMC / IBS-SMC / SMC+NDO; everything around the laws is shared.
 // All state is in the members; no globals, no heap, no I/O.
 #pragma once
+#include <cmath>
 #include <cstdint>
 
 #include "qc/core/mixer.hpp"
@@ -32,6 +35,7 @@ template <class T> struct ControllerState {
   Vec3<T> u_att_applied = Vec3<T>::Zero();  // attitude U applied over the period just ended
   Vec3<T> v_sum = Vec3<T>::Zero();          // sum of applied [Ux Uy Uz] since the last outer step
   std::uint32_t v_count = 0;
+  IbsSmcState<T> ibs_attitude{}, ibs_position{};  // IBS-SMC integrators (ControllerKind::IbsSmc)
   OuterOutput<T> outer{};
   InnerOutput<T> inner{};
 };
@@ -42,6 +46,8 @@ template <class T> class Controller {
       : p_(params),
         model_(model_coefficients(params.airframe)),
         mixer_(mixer_coefficients(params.airframe)),
+        inner_dt_(T(1) / inner_rate_hz),
+        outer_dt_(T(1) / outer_rate_hz),
         ndo_att_(ndo_discretise(params.ndo_attitude, T(1) / inner_rate_hz)),
         ndo_pos_(ndo_discretise(params.ndo_position, T(1) / outer_rate_hz)),
         filter_(command_filter_discretise(params.command_filter, T(1) / inner_rate_hz)),
@@ -53,22 +59,49 @@ template <class T> class Controller {
 
   void reset() {
     st_ = ControllerState<T>{};
+    ibs_reset(st_.ibs_attitude);
+    ibs_reset(st_.ibs_position);
     st_.outer.thrust.u4 = p_.airframe.gravity;
   }
 
-  // Position NDO (Eq.(3), j = 4..6), position law (Eq.(28), (35), (36)) and Eq.(39).
+  // Position NDO (Eq.(3), j = 4..6), position law (NFTSMC: Eq.(28), (35), (36); or a baseline)
+  // and Eq.(39).
   void outer_step(const State<T>& x, const Reference<T>& ref) {
     const Vec3<T> v_applied = st_.v_count > 0 ? Vec3<T>(st_.v_sum / T(st_.v_count))
                                               : Vec3<T>(thrust_direction(x.euler) * st_.outer.thrust.u4);
     st_.v_sum.setZero();
     st_.v_count = 0;
     OuterOutput<T>& o = st_.outer;
-    o.d_hat = ndo_update(ndo_pos_, st_.ndo_position, x.vel, position_drift(model_, x.vel), v_applied);
-    o.law = position_nftsmc(p_.position, x.pos, x.vel, ref, position_drift(model_, x.vel), o.d_hat);
+    const Vec3<T> drift = position_drift(model_, x.vel);
+    o.d_hat = ndo_update(ndo_pos_, st_.ndo_position, x.vel, drift, v_applied);
+    const Vec3<T> no_d_hat = Vec3<T>::Zero();
+    switch (p_.controller) {
+      case ControllerKind::Nftsmc:
+        o.law = position_nftsmc(p_.position, x.pos, x.vel, ref, drift, o.d_hat);
+        break;
+      case ControllerKind::IbsSmc:
+        o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, no_d_hat);
+        break;
+      case ControllerKind::Smc:
+        o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, no_d_hat);
+        break;
+      case ControllerKind::SmcNdo:
+        o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
+        break;
+    }
     o.thrust = thrust_vector_to_attitude(p_.thrust, o.law.u, x.euler(2));
+    if (p_.controller == ControllerKind::IbsSmc) {
+      // Anti-windup: x, y freeze on the tilt cone, z on the U_z floor, each on its output limit.
+      const Vec3<T>& lim = p_.ibs_position.output_limit;
+      const bool sat[3] = {o.thrust.tilt_limited || !(std::fabs(o.law.u(0)) < lim(0)),
+                           o.thrust.tilt_limited || !(std::fabs(o.law.u(1)) < lim(1)),
+                           o.thrust.uz_floored || !(std::fabs(o.law.u(2)) < lim(2))};
+      ibs_advance(st_.ibs_position, p_.ibs_position.gains, o.law.e, outer_dt_, sat);
+    }
   }
 
-  // Command filter, attitude NDO (Eq.(3), i = 1..3), attitude law (Eq.(13)-(15)), mixer.
+  // Command filter, attitude NDO (Eq.(3), i = 1..3), attitude law (NFTSMC: Eq.(13)-(15); or a
+  // baseline), mixer.
   const InnerOutput<T>& inner_step(const State<T>& x, const Reference<T>& ref) {
     InnerOutput<T>& o = st_.inner;
     const FilteredCommand<T> phi = command_filter_step(filter_, st_.filter_phi, st_.outer.thrust.phi_d);
@@ -80,9 +113,33 @@ template <class T> class Controller {
 
     const Vec3<T> drift = attitude_drift(model_, x.euler_rate);
     o.d_hat = ndo_update(ndo_att_, st_.ndo_attitude, x.euler_rate, drift, st_.u_att_applied);
-    o.law = attitude_nftsmc(p_.attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+    const Vec3<T> no_d_hat = Vec3<T>::Zero();
+    switch (p_.controller) {
+      case ControllerKind::Nftsmc:
+        o.law = attitude_nftsmc(p_.attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+        break;
+      case ControllerKind::IbsSmc:
+        o.law = attitude_ibs_smc(p_.ibs_attitude, st_.ibs_attitude, x.euler, x.euler_rate, o.ref, drift,
+                                 no_d_hat);
+        break;
+      case ControllerKind::Smc:
+        o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, no_d_hat);
+        break;
+      case ControllerKind::SmcNdo:
+        o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+        break;
+    }
     o.u_cmd = Vec4<T>(o.law.u(0), o.law.u(1), o.law.u(2), st_.outer.thrust.u4);
     o.mixer = mix(mixer_, o.u_cmd);
+    if (p_.controller == ControllerKind::IbsSmc) {
+      // Anti-windup: roll/pitch freeze on mixer roll/pitch saturation, yaw on yaw saturation.
+      const T lim = p_.ibs_attitude.output_limit;
+      const MixerSaturation& ms = o.mixer.saturation;
+      const bool sat[3] = {ms.roll_pitch || !(std::fabs(o.law.u(0)) < lim),
+                           ms.roll_pitch || !(std::fabs(o.law.u(1)) < lim),
+                           ms.yaw || ms.roll_pitch || !(std::fabs(o.law.u(2)) < lim)};
+      ibs_advance(st_.ibs_attitude, p_.ibs_attitude.gains, o.law.e, inner_dt_, sat);
+    }
     o.u_applied = p_.ndo_input == NdoInput::Commanded ? o.u_cmd : modelled_u(o.mixer.rotor_speed);
 
     st_.u_att_applied = o.u_applied.template head<3>();
@@ -111,6 +168,7 @@ template <class T> class Controller {
   Params<T> p_;
   ModelCoefficients<T> model_;
   MixerCoeffs<T> mixer_;
+  T inner_dt_, outer_dt_;
   NdoCoeffs<T> ndo_att_, ndo_pos_;
   CommandFilterCoeffs<T> filter_;
   T motor_alpha_;

@@ -6,9 +6,11 @@
 #pragma once
 #include "qc/core/attitude_nftsmc.hpp"
 #include "qc/core/command_filter.hpp"
+#include "qc/core/ibs_smc.hpp"
 #include "qc/core/model.hpp"
 #include "qc/core/ndo.hpp"
 #include "qc/core/position_nftsmc.hpp"
+#include "qc/core/smc.hpp"
 #include "qc/core/thrust_extraction.hpp"
 #include "qc/core/trajectory.hpp"
 
@@ -20,6 +22,39 @@ enum class NdoInput {
   Achieved,   // what the rotors produce: mixer output through a model of the motor lag
 };
 
+// Which laws the controller runs (runtime switch; every kind shares the NDOs, Eq.(39), the
+// command filter, the mixer and the guards). The NDOs always run, so their estimates are
+// logged, but only Nftsmc and SmcNdo feed d_hat into the laws.
+enum class ControllerKind {
+  Nftsmc,  // the paper's NDO + NFTSMC (Eq.(13)-(15), (28)-(36))
+  IbsSmc,  // integral backstepping SMC, no NDO (ibs_smc.hpp)
+  Smc,     // classic SMC, no NDO (smc.hpp)
+  SmcNdo,  // classic SMC with the NDO estimates subtracted (extra row, not in the paper)
+};
+
+inline const char* controller_kind_name(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::Nftsmc: return "nftsmc";
+    case ControllerKind::IbsSmc: return "ibs-smc";
+    case ControllerKind::Smc: return "smc";
+    case ControllerKind::SmcNdo: return "smc+ndo";
+  }
+  return "?";
+}
+
+// Parses "nftsmc" | "ibs-smc" | "smc" | "smc+ndo"; false (and *out untouched) otherwise.
+inline bool controller_kind_from_name(const char* name, ControllerKind* out) {
+  const ControllerKind all[] = {ControllerKind::Nftsmc, ControllerKind::IbsSmc, ControllerKind::Smc,
+                                ControllerKind::SmcNdo};
+  for (ControllerKind k : all) {
+    const char* a = controller_kind_name(k);
+    const char* b = name;
+    while (*a && *a == *b) { ++a; ++b; }
+    if (*a == 0 && *b == 0) { *out = k; return true; }
+  }
+  return false;
+}
+
 template <class T> struct Params {
   const char* name = "";
   Airframe<T> airframe{};
@@ -27,6 +62,11 @@ template <class T> struct Params {
   NdoParams<T> ndo_position{};
   AttitudeNftsmcParams<T> attitude{};
   PositionNftsmcParams<T> position{};
+  ControllerKind controller = ControllerKind::Nftsmc;
+  SmcAttitudeParams<T> smc_attitude{};        // baselines: see baseline_gains() below
+  SmcPositionParams<T> smc_position{};
+  IbsSmcAttitudeParams<T> ibs_attitude{};
+  IbsSmcPositionParams<T> ibs_position{};
   ThrustExtractionParams<T> thrust{};
   CommandFilterParams<T> command_filter{};
   TrajectoryParams<T> trajectory{};
@@ -66,6 +106,24 @@ template <class T> Airframe<T> luukkonen_airframe() {
   return a;
 }
 
+// Baseline gains (docs/comparison.md, "tuning rule"). Each baseline loop is placed by a single
+// bandwidth w [rad/s]: SMC c = k = w (double pole at -w), IBS-SMC c1 = 2w, k = w, lambda = w^2
+// (poles at about -w). eta = 0.1 is Liu Jinkun's switching gain, phi = 0.1 the Remark 3 boundary
+// layer, chi_limit = 1 (m s or rad s) bounds the IBS integrator (at least 3x the steady value
+// d/(lambda (k + eta/phi)) for the scenario-2 disturbances). The limits are copied from the
+// NFTSMC laws so every controller sees the same guards.
+template <class T>
+void set_baseline_gains(Params<T>& p, T w_att_smc, T w_pos_smc, T w_att_ibs, T w_pos_ibs) {
+  const T eta = T(0.1), phi = T(0.1), chi_limit = T(1);
+  p.smc_attitude.gains = smc_gains_for_bandwidth(w_att_smc, eta, phi);
+  p.smc_position.gains = smc_gains_for_bandwidth(w_pos_smc, eta, phi);
+  p.ibs_attitude.gains = ibs_smc_gains_for_bandwidth(w_att_ibs, eta, phi, chi_limit);
+  p.ibs_position.gains = ibs_smc_gains_for_bandwidth(w_pos_ibs, eta, phi, chi_limit);
+  p.smc_attitude.output_limit = p.ibs_attitude.output_limit = p.attitude.output_limit;
+  p.smc_position.output_limit = p.ibs_position.output_limit = p.position.output_limit;
+  p.smc_position.e_limit = p.ibs_position.e_limit = p.position.eps_limit;
+}
+
 template <class T> Params<T> paper_params() {
   Params<T> p;
   p.name = "paper";
@@ -78,6 +136,8 @@ template <class T> Params<T> paper_params() {
   p.thrust.tilt_max = T(0.6);
   p.inner_rate_hz = T(20000);
   p.outer_rate_hz = T(1000);
+  // Baseline bandwidths: PAPER_BASELINE_TUNING
+  set_baseline_gains<T>(p, T(30), T(3), T(30), T(3));
   return p;
 }
 
@@ -96,6 +156,8 @@ template <class T> Params<T> flight_params() {
   p.position.reading = ExponentReading::Ratio;
   p.inner_rate_hz = T(1000);
   p.outer_rate_hz = T(250);
+  // Baseline bandwidths: FLIGHT_BASELINE_TUNING
+  set_baseline_gains<T>(p, T(10), T(2), T(10), T(2));
   return p;
 }
 
