@@ -14,7 +14,7 @@ namespace {
 
 const char* kUsage =
     "usage: sim_host [--scenario 1|2|3] [--params paper|flight]\n"
-    "                [--controller nftsmc|ibs-smc|smc|smc+ndo]\n"
+    "                [--controller nftsmc|ibs-smc|smc|smc+ndo] [--baseline-bw W]\n"
     "                [--actuators ideal|rotors] [--rate-inner HZ] [--rate-outer HZ]\n"
     "                [--duration S] [--seed K] [--plant-dt S] [--log-rate HZ]\n"
     "                [--scalar float|double] [--out DIR]\n";
@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
         if (v != "nftsmc" && v != "ibs-smc" && v != "smc" && v != "smc+ndo")
           throw std::invalid_argument("--controller must be nftsmc, ibs-smc, smc or smc+ndo");
         cfg.controller = v;
+      } else if (flag == "--baseline-bw") {
+        cfg.baseline_bw = to_number(flag, v);
+        if (!(cfg.baseline_bw > 0 && cfg.baseline_bw <= 200)) throw std::invalid_argument("--baseline-bw must be in (0, 200] rad/s");
       } else if (flag == "--actuators") {
         if (v != "ideal" && v != "rotors") throw std::invalid_argument("--actuators must be ideal or rotors");
         cfg.actuators = v == "ideal" ? qc::sim::ActuatorMode::Ideal : qc::sim::ActuatorMode::Rotors;

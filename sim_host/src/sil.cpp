@@ -39,6 +39,10 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     throw std::invalid_argument("unknown controller '" + cfg.controller + "' (nftsmc|ibs-smc|smc|smc+ndo)");
   Params<T> params = params_by_name<T>(cfg.params);
   params.controller = kind;
+  if (cfg.baseline_bw > 0) {
+    const T w = T(cfg.baseline_bw);
+    set_baseline_gains<T>(params, kBaselineAttitudeRatio<T> * w, w, kBaselineAttitudeRatio<T> * w, w);
+  }
   const double inner = cfg.rate_inner_hz > 0 ? cfg.rate_inner_hz : double(params.inner_rate_hz);
   const double outer = cfg.rate_outer_hz > 0 ? cfg.rate_outer_hz : double(params.outer_rate_hz);
   if (!(inner >= 50 && inner <= 100000)) throw std::invalid_argument("--rate-inner must be in [50, 100000] Hz");

@@ -112,6 +112,9 @@ template <class T> Airframe<T> luukkonen_airframe() {
 // layer, chi_limit = 1 (m s or rad s) bounds the IBS integrator (at least 3x the steady value
 // d/(lambda (k + eta/phi)) for the scenario-2 disturbances). The limits are copied from the
 // NFTSMC laws so every controller sees the same guards.
+// The tuning rule's fixed attitude/position bandwidth ratio (timescale separation of the cascade).
+template <class T> constexpr T kBaselineAttitudeRatio = T(5);
+
 template <class T>
 void set_baseline_gains(Params<T>& p, T w_att_smc, T w_pos_smc, T w_att_ibs, T w_pos_ibs) {
   const T eta = T(0.1), phi = T(0.1), chi_limit = T(1);
@@ -136,8 +139,10 @@ template <class T> Params<T> paper_params() {
   p.thrust.tilt_max = T(0.6);
   p.inner_rate_hz = T(20000);
   p.outer_rate_hz = T(1000);
-  // Baseline bandwidths: PAPER_BASELINE_TUNING
-  set_baseline_gains<T>(p, T(30), T(3), T(30), T(3));
+  // Baseline bandwidths from the tuning rule (tools/tune_baselines.py, docs/comparison.md):
+  // scenario-1 settling time <= NFTSMC's 1.937 s: SMC w = 2.25 (1.895 s), IBS-SMC w = 2.65 (1.900 s).
+  set_baseline_gains<T>(p, kBaselineAttitudeRatio<T> * T(2.25), T(2.25),
+                        kBaselineAttitudeRatio<T> * T(2.65), T(2.65));
   return p;
 }
 
@@ -156,8 +161,11 @@ template <class T> Params<T> flight_params() {
   p.position.reading = ExponentReading::Ratio;
   p.inner_rate_hz = T(1000);
   p.outer_rate_hz = T(250);
-  // Baseline bandwidths: FLIGHT_BASELINE_TUNING
-  set_baseline_gains<T>(p, T(10), T(2), T(10), T(2));
+  // Baseline bandwidths from the tuning rule (tools/tune_baselines.py, docs/comparison.md):
+  // NFTSMC settles in 2.969 s; SMC w = 1.60 (2.897 s); IBS-SMC cannot reach it on the grid
+  // (w >= 4 diverges: attitude 20 rad/s against the 20 ms motor lag), fastest w = 3.05 (3.445 s).
+  set_baseline_gains<T>(p, kBaselineAttitudeRatio<T> * T(1.6), T(1.6),
+                        kBaselineAttitudeRatio<T> * T(3.05), T(3.05));
   return p;
 }
 
