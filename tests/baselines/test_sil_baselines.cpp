@@ -1,0 +1,106 @@
+// SIL regression tests of every controller (nftsmc, ibs-smc, smc, smc+ndo) in scenarios 1-3 with
+// both parameter sets (float core, seed 1, 20 s, metric window 5-20 s, as `sim_host` defaults).
+//
+// Where the numbers come from: measured at commit f267041 (branch baselines) with
+//   build/host/bin/sim_host --scenario S --params P --controller C
+// reading summary.json "position_rms_m" (max over axes) and "settling_time_s".
+// Thresholds: position RMS <= 1.5x measured; settling time <= 1.5x measured when it settled;
+// the no-NDO SMC never settles in scenarios 2-3 (the paper's disturbances leave a ~0.4-0.7 m
+// offset), which is asserted too. Plus the comparison's orderings that docs/comparison.md states.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <string>
+
+#include "qc/sim/sil.hpp"
+
+namespace {
+
+struct Case {
+  const char* params;
+  const char* controller;
+  int scenario;
+  double rms_measured;     // max over x, y, z of the position RMS [m]
+  double settle_measured;  // [s], < 0: never settled
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.params << '/' << c.controller << "/s" << c.scenario;
+}
+
+// clang-format off
+const Case kCases[] = {
+    {"flight", "nftsmc",  1, 0.00742, 2.969}, {"flight", "nftsmc",  2, 0.01095, 4.087},
+    {"flight", "nftsmc",  3, 0.01166, 4.448},
+    {"flight", "ibs-smc", 1, 0.00315, 3.445}, {"flight", "ibs-smc", 2, 0.03528, 5.947},
+    {"flight", "ibs-smc", 3, 0.03881, 6.116},
+    {"flight", "smc",     1, 0.00963, 2.897}, {"flight", "smc",     2, 0.74263, -1},
+    {"flight", "smc",     3, 0.73998, -1},
+    {"flight", "smc+ndo", 1, 0.01204, 2.900}, {"flight", "smc+ndo", 2, 0.02123, 2.763},
+    {"flight", "smc+ndo", 3, 0.02115, 2.811},
+    {"paper",  "nftsmc",  1, 0.00156, 1.937}, {"paper",  "nftsmc",  2, 0.00327, 1.648},
+    {"paper",  "nftsmc",  3, 0.00403, 1.661},
+    {"paper",  "ibs-smc", 1, 0.00116, 1.900}, {"paper",  "ibs-smc", 2, 0.02895, 3.892},
+    {"paper",  "ibs-smc", 3, 0.02921, 3.961},
+    {"paper",  "smc",     1, 0.00431, 1.895}, {"paper",  "smc",     2, 0.36159, -1},
+    {"paper",  "smc",     3, 0.36006, -1},
+    {"paper",  "smc+ndo", 1, 0.00433, 1.893}, {"paper",  "smc+ndo", 2, 0.00905, 1.795},
+    {"paper",  "smc+ndo", 3, 0.00904, 1.785},
+};
+// clang-format on
+
+qc::sim::SilSummary run(const char* params, const char* controller, int scenario) {
+  qc::sim::SilConfig cfg;
+  cfg.params = params;
+  cfg.controller = controller;
+  cfg.scenario = scenario;
+  cfg.actuators = std::string(params) == "paper" ? qc::sim::ActuatorMode::Ideal : qc::sim::ActuatorMode::Rotors;
+  return qc::sim::run_sil(cfg);
+}
+
+double max_rms(const qc::sim::SilSummary& s) { return *std::max_element(s.pos_rms.begin(), s.pos_rms.end()); }
+
+class SilBaselines : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SilBaselines, StaysWithinRegressionBounds) {
+  const Case& c = GetParam();
+  const qc::sim::SilSummary s = run(c.params, c.controller, c.scenario);
+  ASSERT_TRUE(s.finite);
+  ASSERT_FALSE(s.diverged);
+  EXPECT_LE(max_rms(s), 1.5 * c.rms_measured);
+  for (double v : s.u_effort) EXPECT_TRUE(std::isfinite(v));
+  for (double v : s.pos_iae) EXPECT_TRUE(std::isfinite(v));
+  if (c.settle_measured > 0) {
+    EXPECT_GT(s.settling_time_s, 0.0);
+    EXPECT_LE(s.settling_time_s, 1.5 * c.settle_measured);
+  } else {
+    EXPECT_LT(s.settling_time_s, 0.0);       // never settles: no disturbance rejection
+    EXPECT_GE(max_rms(s), 0.5 * c.rms_measured);
+  }
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  std::string n = std::string(info.param.params) + "_" + info.param.controller + "_s" +
+                  std::to_string(info.param.scenario);
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllControllers, SilBaselines, ::testing::ValuesIn(kCases), case_name);
+
+// The claims docs/comparison.md makes from the measured table (scenario 2, both sets):
+// NFTSMC + NDO beats both no-NDO baselines in RMS and settling time.
+TEST(SilComparison, NftsmcBeatsBothBaselinesUnderThePaperDisturbance) {
+  for (const char* p : {"flight", "paper"}) {
+    const auto nft = run(p, "nftsmc", 2), ibs = run(p, "ibs-smc", 2), smc = run(p, "smc", 2);
+    EXPECT_LT(max_rms(nft), max_rms(ibs)) << p;
+    EXPECT_LT(max_rms(ibs), max_rms(smc)) << p;
+    EXPECT_LT(nft.settling_time_s, ibs.settling_time_s) << p;
+    EXPECT_LT(smc.settling_time_s, 0.0) << p;
+  }
+}
+
+}  // namespace
