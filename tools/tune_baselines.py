@@ -3,9 +3,11 @@
 
 Rule: each baseline (smc, ibs-smc) has one knob, its position-loop bandwidth w [rad/s]
 (attitude loop 5 w; gains from w as in params.hpp). For each parameter set, w is the smallest
-value on the grid 0.50, 0.55, ..., 6.00 whose scenario-1 settling time (|e_pos| < 0.1 m for
-good, seed 1) is <= NFTSMC's in the same set. If no w on the grid reaches it, w is the one with
-the smallest settling time (ties: smaller w). Runs sim_host in a 2-process pool.
+value on the grid 0.50, 0.55, ..., 6.00 whose scenario-1 settling time T_s(w) (|e_pos| < 0.1 m
+for good, seed 1) is <= max(T_s of NFTSMC in the same set, 1.05 min_w T_s(w)): the baseline
+matches NFTSMC's settling time, or, if it cannot, comes within 5 % of its own fastest (the knee
+of T_s(w), not the fragile minimum next to the stability limit). Runs sim_host in a 2-process
+pool.
 
 usage: tools/tune_baselines.py [--sim build/host/bin/sim_host] [--jobs 2]
 """
@@ -43,13 +45,11 @@ def main():
             print(f"{params}: nftsmc scenario-1 settling time {target:.3f} s")
             for controller in ("smc", "ibs-smc"):
                 ts = list(pool.map(lambda w: settle(a.sim, params, controller, w, tmp), GRID))
-                hit = [w for w, t in zip(GRID, ts) if t is not None and t <= target]
-                if hit:
-                    w = hit[0]
-                    how = "matches"
-                else:
-                    w = min((t, w) for w, t in zip(GRID, ts) if t is not None)[1]
-                    how = "cannot reach it; fastest"
+                t_min, w_min = min((t, w) for w, t in zip(GRID, ts) if t is not None)
+                goal = max(target, 1.05 * t_min)
+                w = [w for w, t in zip(GRID, ts) if t is not None and t <= goal][0]
+                how = ("matches NFTSMC" if goal == target else
+                       f"cannot reach it: fastest {t_min:.3f} s at w = {w_min:.2f}; knee within 5 %")
                 t = ts[GRID.index(w)]
                 print(f"  {controller:8s} w = {w:.2f} rad/s (attitude {5 * w:.2f}): settling {t:.3f} s ({how})")
 

@@ -106,8 +106,10 @@ template <class T> Airframe<T> luukkonen_airframe() {
   return a;
 }
 
-// Baseline gains (docs/comparison.md, "tuning rule"). Each baseline loop is placed by a single
-// bandwidth w [rad/s]: SMC c = k = w (double pole at -w), IBS-SMC c1 = 2w, k = w, lambda = w^2
+// Baseline gains (docs/comparison.md, "tuning rule": one knob w per baseline and parameter set,
+// the smallest w whose scenario-1 settling time is <= max(NFTSMC's, 1.05 x the baseline's own
+// fastest); tools/tune_baselines.py reproduces the numbers below). Each baseline loop is placed
+// by a single bandwidth w [rad/s]: SMC c = k = w (double pole at -w), IBS-SMC c1 = 2w, k = w, lambda = w^2
 // (poles at about -w). eta = 0.1 is Liu Jinkun's switching gain, phi = 0.1 the Remark 3 boundary
 // layer, chi_limit = 1 (m s or rad s) bounds the IBS integrator (at least 3x the steady value
 // d/(lambda (k + eta/phi)) for the scenario-2 disturbances). The limits are copied from the
@@ -162,10 +164,11 @@ template <class T> Params<T> flight_params() {
   p.inner_rate_hz = T(1000);
   p.outer_rate_hz = T(250);
   // Baseline bandwidths from the tuning rule (tools/tune_baselines.py, docs/comparison.md):
-  // NFTSMC settles in 2.969 s; SMC w = 1.60 (2.897 s); IBS-SMC cannot reach it on the grid
-  // (w >= 4 diverges: attitude 20 rad/s against the 20 ms motor lag), fastest w = 3.05 (3.445 s).
+  // NFTSMC settles in 2.969 s; SMC w = 1.60 (2.897 s). IBS-SMC cannot reach it on the grid
+  // (fastest 3.445 s at w = 3.05, next to instability: w >= 3.6 oscillates, attitude 18 rad/s
+  // against the 20 ms motor lag), so it takes the knee within 5 %: w = 2.80 (3.608 s).
   set_baseline_gains<T>(p, kBaselineAttitudeRatio<T> * T(1.6), T(1.6),
-                        kBaselineAttitudeRatio<T> * T(3.05), T(3.05));
+                        kBaselineAttitudeRatio<T> * T(2.8), T(2.8));
   return p;
 }
 
