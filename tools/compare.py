@@ -18,7 +18,9 @@ Metrics are read from each run's summary.json (computed at the inner rate by the
   only nftsmc and smc+ndo use them in the loop.
 
 usage: tools/compare.py [--out out/compare] [--sim build/host/bin/sim_host] [--jobs 2]
-                        [--seeds 100] [--no-figures]
+                        [--seeds 100] [--no-figures] [--update-doc docs/comparison.md]
+--update-doc replaces the text between "<!-- compare:table:begin -->" and
+"<!-- compare:table:end -->" in that file with table.md.
 Needs Debian's python3-matplotlib and python3-numpy (run with /usr/bin/python3).
 """
 import argparse
@@ -140,6 +142,8 @@ def write_tables(out, single, mc, seeds):
 
                     def g(k, st=st, n=len(rows)):
                         mu, sd, cnt = st[k]
+                        if k == "settle_s" and cnt == 0:
+                            return f"never (0/{n} settled)"
                         if k == "settle_s" and cnt < n:
                             return f"{fmt(mu, k)} +- {fmt(sd, k)} ({cnt}/{n} settled)"
                         return f"{fmt(mu, k)} +- {fmt(sd, k)}"
@@ -154,7 +158,8 @@ def write_tables(out, single, mc, seeds):
         r["finite"] == 1.0 for rows in mc.values() for r in rows)
     md.append("")
     md.append(f"Every run finite and not diverged: {'yes' if finite_all else 'NO'} "
-              f"({len(single)} single runs + {sum(len(v) for v in mc.values())} Monte-Carlo runs).")
+              f"({len(single)} scenario-1/2 runs + {sum(len(v) for v in mc.values())} scenario-3 "
+              "Monte-Carlo runs).")
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     return finite_all
@@ -224,6 +229,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seeds", type=int, default=100)
     ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--update-doc", default=None)
     a = ap.parse_args()
     if not os.path.exists(a.sim):
         sys.exit(f"compare: {a.sim} not found (cmake --preset host && cmake --build --preset host)")
@@ -257,6 +263,17 @@ def main():
                 fjobs.append((a.out, sc, p, {c: run_dir(a.out, sc, p, c, 1, True) for c in CONTROLLERS}))
         with ProcessPoolExecutor(a.jobs) as pool:
             list(pool.map(figures, fjobs))
+    if a.update_doc:
+        begin, end = "<!-- compare:table:begin -->", "<!-- compare:table:end -->"
+        with open(a.update_doc) as f:
+            doc = f.read()
+        if begin not in doc or end not in doc:
+            sys.exit(f"compare: {a.update_doc} has no {begin} ... {end} block")
+        with open(os.path.join(a.out, "table.md")) as f:
+            table = f.read()
+        doc = doc[:doc.index(begin) + len(begin)] + "\n" + table + doc[doc.index(end):]
+        with open(a.update_doc, "w") as f:
+            f.write(doc)
     t_all = time.time() - t0
     msg = (f"{len(jobs)} sim_host runs in {t_sim:.1f} s, total {t_all:.1f} s wall on {a.jobs} processes "
            f"({os.cpu_count()} CPUs)")

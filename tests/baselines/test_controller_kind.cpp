@@ -30,6 +30,12 @@ TEST(ControllerKind, DefaultIsNftsmcInBothPresets) {
   EXPECT_EQ(qc::flight_params<float>().controller, ControllerKind::Nftsmc);
 }
 
+TEST(ControllerKind, IbsIntegratorLimitIsThreeTimesTheSteadyValue) {
+  const qc::IbsSmcGains<double> g = qc::paper_params<double>().ibs_position.gains;
+  // Steady chi for a constant d: d / (lambda (k + eta/phi)); limit = 3x that for d = 3.
+  EXPECT_NEAR(g.chi_limit, 9.0 / (g.lambda(0) * (g.k(0) + g.eta(0) / g.boundary_layer)), 1e-12);
+}
+
 TEST(ControllerKind, PresetsShareTheNftsmcLimits) {
   const qc::Params<double> p = qc::flight_params<double>();
   EXPECT_EQ(p.smc_position.output_limit, p.position.output_limit);
@@ -104,7 +110,9 @@ TEST(ControllerKind, IbsIntegratorsAdvanceAndReset) {
   KindRun ibs = run_steps(ControllerKind::IbsSmc, 40);
   EXPECT_GT(ibs.c.state().ibs_position.chi.norm(), 0.0);
   EXPECT_GT(ibs.c.state().ibs_attitude.chi.norm(), 0.0);
-  for (int i = 0; i < 3; ++i) EXPECT_LE(std::fabs(ibs.c.state().ibs_position.chi(i)), 1.0);
+  const double lim = qc::flight_params<double>().ibs_position.gains.chi_limit;
+  EXPECT_GT(lim, 0.0);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::fabs(ibs.c.state().ibs_position.chi(i)), lim);
   ibs.c.reset();
   EXPECT_EQ(ibs.c.state().ibs_position.chi, Vec3<double>::Zero());
   EXPECT_EQ(ibs.c.state().ibs_attitude.chi, Vec3<double>::Zero());

@@ -2,7 +2,7 @@
 // both parameter sets (float core, seed 1, 20 s, metric window 5-20 s, as `sim_host` defaults).
 //
 // Where the numbers come from: measured at commit f267041 (branch baselines; flight ibs-smc
-// re-measured after its retune to w = 2.8) with
+// re-measured after its retune to w = 2.85 with the chi_limit rule) with
 //   build/host/bin/sim_host --scenario S --params P --controller C
 // reading summary.json "position_rms_m" (max over axes) and "settling_time_s".
 // Thresholds: position RMS <= 1.5x measured; settling time <= 1.5x measured when it settled;
@@ -35,8 +35,8 @@ void PrintTo(const Case& c, std::ostream* os) {
 const Case kCases[] = {
     {"flight", "nftsmc",  1, 0.00742, 2.969}, {"flight", "nftsmc",  2, 0.01095, 4.087},
     {"flight", "nftsmc",  3, 0.01166, 4.448},
-    {"flight", "ibs-smc", 1, 0.00135, 3.608}, {"flight", "ibs-smc", 2, 0.02323, 3.902},
-    {"flight", "ibs-smc", 3, 0.02315, 3.889},
+    {"flight", "ibs-smc", 1, 0.00113, 3.209}, {"flight", "ibs-smc", 2, 0.02206, 3.330},
+    {"flight", "ibs-smc", 3, 0.02199, 3.333},
     {"flight", "smc",     1, 0.00963, 2.897}, {"flight", "smc",     2, 0.74263, -1},
     {"flight", "smc",     3, 0.73998, -1},
     {"flight", "smc+ndo", 1, 0.01204, 2.900}, {"flight", "smc+ndo", 2, 0.02123, 2.763},
@@ -94,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(AllControllers, SilBaselines, ::testing::ValuesIn(kCase
 
 // The claims docs/comparison.md makes from the measured table (scenario 2, seed 1):
 // NFTSMC + NDO has the smallest position RMS in both sets and settles first with ideal
-// actuators; with rotors (flight) IBS-SMC settles earlier (3.90 s vs 4.09 s) though its RMS is
+// actuators; with rotors (flight) IBS-SMC settles earlier (3.33 s vs 4.09 s) though its RMS is
 // 2x NFTSMC's. The no-NDO SMC never settles.
 TEST(SilComparison, ScenarioTwoOrderingsStatedInTheComparison) {
   for (const char* p : {"flight", "paper"}) {

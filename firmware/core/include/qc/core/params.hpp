@@ -109,21 +109,30 @@ template <class T> Airframe<T> luukkonen_airframe() {
 // Baseline gains (docs/comparison.md, "tuning rule": one knob w per baseline and parameter set,
 // the smallest w whose scenario-1 settling time is <= max(NFTSMC's, 1.05 x the baseline's own
 // fastest); tools/tune_baselines.py reproduces the numbers below). Each baseline loop is placed
-// by a single bandwidth w [rad/s]: SMC c = k = w (double pole at -w), IBS-SMC c1 = 2w, k = w, lambda = w^2
-// (poles at about -w). eta = 0.1 is Liu Jinkun's switching gain, phi = 0.1 the Remark 3 boundary
-// layer, chi_limit = 1 (m s or rad s) bounds the IBS integrator (at least 3x the steady value
-// d/(lambda (k + eta/phi)) for the scenario-2 disturbances). The limits are copied from the
-// NFTSMC laws so every controller sees the same guards.
-// The tuning rule's fixed attitude/position bandwidth ratio (timescale separation of the cascade).
+// by a single bandwidth w [rad/s]: SMC c = k = w (double pole at -w), IBS-SMC c1 = 2w, k = w,
+// lambda = w^2 (poles at about -w); the attitude loop gets kBaselineAttitudeRatio x the
+// position bandwidth (timescale separation of the cascade).
+//   eta = 0.1: Liu Jinkun's switching gain. phi = 0.1: the Remark 3 boundary layer.
+//   IBS chi_limit = 3 d_max / (lambda (k + eta/phi)): 3x the integrator's steady value for a
+//   constant disturbance d_max = 3 (the largest of the paper's d1..d6, Sec. 4.2), so the
+//   integral can absorb the paper's disturbances but not wind up through the initial transient.
+// The limits are copied from the NFTSMC laws so every controller sees the same guards.
 template <class T> constexpr T kBaselineAttitudeRatio = T(5);
+
+template <class T> T ibs_chi_limit(const IbsSmcGains<T>& g) {
+  const T d_max = T(3);
+  return T(3) * d_max / (g.lambda(0) * (g.k(0) + g.eta(0) / g.boundary_layer));
+}
 
 template <class T>
 void set_baseline_gains(Params<T>& p, T w_att_smc, T w_pos_smc, T w_att_ibs, T w_pos_ibs) {
-  const T eta = T(0.1), phi = T(0.1), chi_limit = T(1);
+  const T eta = T(0.1), phi = T(0.1);
   p.smc_attitude.gains = smc_gains_for_bandwidth(w_att_smc, eta, phi);
   p.smc_position.gains = smc_gains_for_bandwidth(w_pos_smc, eta, phi);
-  p.ibs_attitude.gains = ibs_smc_gains_for_bandwidth(w_att_ibs, eta, phi, chi_limit);
-  p.ibs_position.gains = ibs_smc_gains_for_bandwidth(w_pos_ibs, eta, phi, chi_limit);
+  p.ibs_attitude.gains = ibs_smc_gains_for_bandwidth(w_att_ibs, eta, phi, T(1));
+  p.ibs_position.gains = ibs_smc_gains_for_bandwidth(w_pos_ibs, eta, phi, T(1));
+  p.ibs_attitude.gains.chi_limit = ibs_chi_limit(p.ibs_attitude.gains);
+  p.ibs_position.gains.chi_limit = ibs_chi_limit(p.ibs_position.gains);
   p.smc_attitude.output_limit = p.ibs_attitude.output_limit = p.attitude.output_limit;
   p.smc_position.output_limit = p.ibs_position.output_limit = p.position.output_limit;
   p.smc_position.e_limit = p.ibs_position.e_limit = p.position.eps_limit;
@@ -165,10 +174,10 @@ template <class T> Params<T> flight_params() {
   p.outer_rate_hz = T(250);
   // Baseline bandwidths from the tuning rule (tools/tune_baselines.py, docs/comparison.md):
   // NFTSMC settles in 2.969 s; SMC w = 1.60 (2.897 s). IBS-SMC cannot reach it on the grid
-  // (fastest 3.445 s at w = 3.05, next to instability: w >= 3.6 oscillates, attitude 18 rad/s
-  // against the 20 ms motor lag), so it takes the knee within 5 %: w = 2.80 (3.608 s).
+  // (fastest 3.078 s at w = 3.15, next to instability: w >= 3.6 oscillates, attitude 18 rad/s
+  // against the 20 ms motor lag), so it takes the knee within 5 %: w = 2.85 (3.209 s).
   set_baseline_gains<T>(p, kBaselineAttitudeRatio<T> * T(1.6), T(1.6),
-                        kBaselineAttitudeRatio<T> * T(2.8), T(2.8));
+                        kBaselineAttitudeRatio<T> * T(2.85), T(2.85));
   return p;
 }
 
