@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 
 #include "qc/sim/sil.hpp"
@@ -108,6 +109,28 @@ TEST(SilComparison, ScenarioTwoOrderingsStatedInTheComparison) {
       EXPECT_LT(ibs.settling_time_s, nft.settling_time_s) << p;
     }
   }
+}
+
+TEST(SilComparison, UnknownControllerIsRejected) {
+  qc::sim::SilConfig cfg;
+  cfg.controller = "pid";
+  EXPECT_THROW(qc::sim::run_sil(cfg), std::invalid_argument);
+}
+
+TEST(SilComparison, BaselineBandwidthOverrideChangesOnlyBaselines) {
+  qc::sim::SilConfig cfg;
+  cfg.duration_s = 5;
+  cfg.metric_window_s = {1, 5};
+  cfg.baseline_bw = 2.0;
+  const auto nft_a = qc::sim::run_sil(cfg);
+  cfg.baseline_bw = 0;
+  const auto nft_b = qc::sim::run_sil(cfg);
+  EXPECT_EQ(nft_a.pos_rms, nft_b.pos_rms);  // NFTSMC ignores the knob
+  cfg.controller = "smc";
+  const auto smc_default = qc::sim::run_sil(cfg);
+  cfg.baseline_bw = 2.0;
+  const auto smc_w2 = qc::sim::run_sil(cfg);
+  EXPECT_NE(smc_default.pos_rms, smc_w2.pos_rms);
 }
 
 }  // namespace
