@@ -120,6 +120,23 @@ TEST(ControllerKind, IbsIntegratorsAdvanceAndReset) {
   EXPECT_EQ(run_steps(ControllerKind::Smc, 40).c.state().ibs_position.chi, Vec3<double>::Zero());
 }
 
+TEST(ControllerKind, SwitchInFlightResetsTheIntegratorsAndTakesEffect) {
+  KindRun ibs = run_steps(ControllerKind::IbsSmc, 40);
+  ASSERT_GT(ibs.c.state().ibs_position.chi.norm(), 0.0);
+  ibs.c.set_controller(ControllerKind::Smc);
+  EXPECT_EQ(ibs.c.controller_kind(), ControllerKind::Smc);
+  EXPECT_EQ(ibs.c.state().ibs_position.chi, Vec3<double>::Zero());
+  EXPECT_EQ(ibs.c.state().ibs_attitude.chi, Vec3<double>::Zero());
+  const qc::Params<double> p = qc::flight_params<double>();
+  const qc::State<double> x = offset_state();
+  const qc::Reference<double> r = qc::trajectory_at(p.trajectory, 0.0);
+  ibs.c.outer_step(x, r);
+  const qc::ModelCoefficients<double> m = qc::model_coefficients(p.airframe);
+  const auto expect =
+      qc::position_smc(p.smc_position, x.pos, x.vel, r, qc::position_drift(m, x.vel), Vec3<double>(Vec3<double>::Zero()));
+  EXPECT_EQ(ibs.c.state().outer.law.u, expect.u);
+}
+
 TEST(ControllerKind, EveryKindIsFiniteInFloat) {
   for (ControllerKind k : {ControllerKind::Nftsmc, ControllerKind::IbsSmc, ControllerKind::Smc,
                            ControllerKind::SmcNdo}) {

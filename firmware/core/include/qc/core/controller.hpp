@@ -148,6 +148,16 @@ template <class T> class Controller {
     return o;
   }
 
+  // Switch the laws in flight (e.g. on a ground command). The NDOs, command filter and motor
+  // model keep their state; the IBS-SMC integrators restart from zero (no stale integral).
+  // Takes effect at the next outer_step / inner_step.
+  void set_controller(ControllerKind kind) {
+    p_.controller = kind;
+    ibs_reset(st_.ibs_attitude);
+    ibs_reset(st_.ibs_position);
+  }
+  ControllerKind controller_kind() const { return p_.controller; }
+
   const ControllerState<T>& state() const { return st_; }
   const Params<T>& params() const { return p_; }
   const MixerCoeffs<T>& mixer_coeffs() const { return mixer_; }
