@@ -14,7 +14,8 @@ namespace {
 
 const char* kUsage =
     "usage: sim_host [--scenario 1|2|3] [--params paper|flight]\n"
-    "                [--controller nftsmc|ibs-smc|smc|smc+ndo] [--baseline-bw W]\n"
+    "                [--controller nftsmc|ibs-smc|smc|smc+ndo]\n"
+    "                [--baseline-bw W] [--baseline-eta ETA]\n"
     "                [--actuators ideal|rotors] [--rate-inner HZ] [--rate-outer HZ]\n"
     "                [--duration S] [--seed K] [--plant-dt S] [--log-rate HZ]\n"
     "                [--scalar float|double] [--out DIR]\n";
@@ -60,6 +61,9 @@ int main(int argc, char** argv) {
       } else if (flag == "--baseline-bw") {
         cfg.baseline_bw = to_number(flag, v);
         if (!(cfg.baseline_bw > 0 && cfg.baseline_bw <= 200)) throw std::invalid_argument("--baseline-bw must be in (0, 200] rad/s");
+      } else if (flag == "--baseline-eta") {
+        cfg.baseline_eta = to_number(flag, v);
+        if (!(cfg.baseline_eta > 0 && cfg.baseline_eta <= 100)) throw std::invalid_argument("--baseline-eta must be in (0, 100]");
       } else if (flag == "--actuators") {
         if (v != "ideal" && v != "rotors") throw std::invalid_argument("--actuators must be ideal or rotors");
         cfg.actuators = v == "ideal" ? qc::sim::ActuatorMode::Ideal : qc::sim::ActuatorMode::Rotors;

@@ -43,6 +43,13 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     const T w = T(cfg.baseline_bw);
     set_baseline_gains<T>(params, kBaselineAttitudeRatio<T> * w, w, kBaselineAttitudeRatio<T> * w, w);
   }
+  if (cfg.baseline_eta > 0) {
+    const Vec3<T> eta = Vec3<T>::Constant(T(cfg.baseline_eta));
+    params.smc_attitude.gains.eta = params.smc_position.gains.eta = eta;
+    params.ibs_attitude.gains.eta = params.ibs_position.gains.eta = eta;
+    params.ibs_attitude.gains.chi_limit = ibs_chi_limit(params.ibs_attitude.gains);
+    params.ibs_position.gains.chi_limit = ibs_chi_limit(params.ibs_position.gains);
+  }
   const double inner = cfg.rate_inner_hz > 0 ? cfg.rate_inner_hz : double(params.inner_rate_hz);
   const double outer = cfg.rate_outer_hz > 0 ? cfg.rate_outer_hz : double(params.outer_rate_hz);
   if (!(inner >= 50 && inner <= 100000)) throw std::invalid_argument("--rate-inner must be in [50, 100000] Hz");

@@ -117,7 +117,7 @@ TEST(SilComparison, UnknownControllerIsRejected) {
   EXPECT_THROW(qc::sim::run_sil(cfg), std::invalid_argument);
 }
 
-TEST(SilComparison, BaselineBandwidthOverrideChangesOnlyBaselines) {
+TEST(SilComparison, BaselineOverridesChangeOnlyBaselines) {
   qc::sim::SilConfig cfg;
   cfg.duration_s = 5;
   cfg.metric_window_s = {1, 5};
@@ -131,6 +131,12 @@ TEST(SilComparison, BaselineBandwidthOverrideChangesOnlyBaselines) {
   cfg.baseline_bw = 2.0;
   const auto smc_w2 = qc::sim::run_sil(cfg);
   EXPECT_NE(smc_default.pos_rms, smc_w2.pos_rms);
+  cfg.baseline_bw = 0;
+  cfg.baseline_eta = 3.0;
+  const auto smc_eta3 = qc::sim::run_sil(cfg);
+  EXPECT_NE(smc_default.pos_rms, smc_eta3.pos_rms);
+  cfg.controller = "nftsmc";
+  EXPECT_EQ(qc::sim::run_sil(cfg).pos_rms, nft_b.pos_rms);  // NFTSMC ignores eta too
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ struct SilConfig {
   std::string controller = "nftsmc";  // nftsmc | ibs-smc | smc | smc+ndo
   double baseline_bw = 0;  // > 0: override the baselines' position bandwidth w [rad/s] (attitude
                            // 5 w), the knob of the tuning rule (tools/tune_baselines.py)
+  double baseline_eta = 0;  // > 0: override the baselines' switching gain eta (sensitivity runs)
   ActuatorMode actuators = ActuatorMode::Rotors;
   double rate_inner_hz = 0;          // 0: the parameter set's default
   double rate_outer_hz = 0;
