@@ -6,9 +6,11 @@
 #pragma once
 #include "qc/core/attitude_nftsmc.hpp"
 #include "qc/core/command_filter.hpp"
+#include "qc/core/ibs_smc.hpp"
 #include "qc/core/model.hpp"
 #include "qc/core/ndo.hpp"
 #include "qc/core/position_nftsmc.hpp"
+#include "qc/core/smc.hpp"
 #include "qc/core/thrust_extraction.hpp"
 #include "qc/core/trajectory.hpp"
 
@@ -20,6 +22,39 @@ enum class NdoInput {
   Achieved,   // what the rotors produce: mixer output through a model of the motor lag
 };
 
+// Which laws the controller runs (runtime switch; every kind shares the NDOs, Eq.(39), the
+// command filter, the mixer and the guards). The NDOs always run, so their estimates are
+// logged, but only Nftsmc and SmcNdo feed d_hat into the laws.
+enum class ControllerKind {
+  Nftsmc,  // the paper's NDO + NFTSMC (Eq.(13)-(15), (28)-(36))
+  IbsSmc,  // integral backstepping SMC, no NDO (ibs_smc.hpp)
+  Smc,     // classic SMC, no NDO (smc.hpp)
+  SmcNdo,  // classic SMC with the NDO estimates subtracted (extra row, not in the paper)
+};
+
+inline const char* controller_kind_name(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::Nftsmc: return "nftsmc";
+    case ControllerKind::IbsSmc: return "ibs-smc";
+    case ControllerKind::Smc: return "smc";
+    case ControllerKind::SmcNdo: return "smc+ndo";
+  }
+  return "?";
+}
+
+// Parses "nftsmc" | "ibs-smc" | "smc" | "smc+ndo"; false (and *out untouched) otherwise.
+inline bool controller_kind_from_name(const char* name, ControllerKind* out) {
+  const ControllerKind all[] = {ControllerKind::Nftsmc, ControllerKind::IbsSmc, ControllerKind::Smc,
+                                ControllerKind::SmcNdo};
+  for (ControllerKind k : all) {
+    const char* a = controller_kind_name(k);
+    const char* b = name;
+    while (*a && *a == *b) { ++a; ++b; }
+    if (*a == 0 && *b == 0) { *out = k; return true; }
+  }
+  return false;
+}
+
 template <class T> struct Params {
   const char* name = "";
   Airframe<T> airframe{};
@@ -27,6 +62,11 @@ template <class T> struct Params {
   NdoParams<T> ndo_position{};
   AttitudeNftsmcParams<T> attitude{};
   PositionNftsmcParams<T> position{};
+  ControllerKind controller = ControllerKind::Nftsmc;
+  SmcAttitudeParams<T> smc_attitude{};        // baselines: see baseline_gains() below
+  SmcPositionParams<T> smc_position{};
+  IbsSmcAttitudeParams<T> ibs_attitude{};
+  IbsSmcPositionParams<T> ibs_position{};
   ThrustExtractionParams<T> thrust{};
   CommandFilterParams<T> command_filter{};
   TrajectoryParams<T> trajectory{};
@@ -66,6 +106,39 @@ template <class T> Airframe<T> luukkonen_airframe() {
   return a;
 }
 
+// Baseline gains (docs/comparison.md, "tuning rule": one knob w per baseline and parameter set,
+// the smallest w whose scenario-1 settling time is <= max(NFTSMC's, 1.05 x the baseline's own
+// fastest); tools/tune_baselines.py reproduces the numbers below). Each baseline loop is placed
+// by a single bandwidth w [rad/s]: SMC c = k = w (double pole at -w), IBS-SMC c1 = 2w, k = w,
+// lambda = w^2 (poles at about -w); the attitude loop gets kBaselineAttitudeRatio x the
+// position bandwidth (timescale separation of the cascade).
+//   eta = 0.1: Liu Jinkun's switching gain. phi = 0.1: the Remark 3 boundary layer.
+//   IBS chi_limit = 3 d_max / (lambda (k + eta/phi)): 3x the integrator's steady value for a
+//   constant disturbance d_max = 3 (the largest of the paper's d1..d6, Sec. 4.2), so the
+//   integral can absorb the paper's disturbances but not wind up through the initial transient.
+// The limits are copied from the NFTSMC laws so every controller sees the same guards.
+template <class T> constexpr T kBaselineAttitudeRatio = T(5);
+
+template <class T> T ibs_chi_limit(const IbsSmcGains<T>& g) {
+  const T d_max = T(3);
+  return T(3) * d_max / (g.lambda(0) * (g.k(0) + g.eta(0) / g.boundary_layer));
+}
+
+template <class T>
+void set_baseline_gains(Params<T>& p, T w_att_smc, T w_pos_smc, T w_att_ibs, T w_pos_ibs) {
+  const T eta = T(0.1), phi = T(0.1);
+  p.smc_attitude.gains = smc_gains_for_bandwidth(w_att_smc, eta, phi);
+  p.smc_position.gains = smc_gains_for_bandwidth(w_pos_smc, eta, phi);
+  p.ibs_attitude.gains = ibs_smc_gains_for_bandwidth(w_att_ibs, eta, phi, T(1));
+  p.ibs_position.gains = ibs_smc_gains_for_bandwidth(w_pos_ibs, eta, phi, T(1));
+  p.ibs_attitude.gains.chi_limit = ibs_chi_limit(p.ibs_attitude.gains);
+  p.ibs_position.gains.chi_limit = ibs_chi_limit(p.ibs_position.gains);
+  p.smc_attitude.output_limit = p.ibs_attitude.output_limit = p.attitude.output_limit;
+  p.smc_position.output_limit = p.ibs_position.output_limit = p.position.output_limit;
+  p.smc_position.e_limit = p.ibs_position.e_limit = p.position.eps_limit;
+  p.smc_position.edot_limit = p.ibs_position.edot_limit = p.position.epsdot_limit;
+}
+
 template <class T> Params<T> paper_params() {
   Params<T> p;
   p.name = "paper";
@@ -78,6 +151,10 @@ template <class T> Params<T> paper_params() {
   p.thrust.tilt_max = T(0.6);
   p.inner_rate_hz = T(20000);
   p.outer_rate_hz = T(1000);
+  // Baseline bandwidths from the tuning rule (tools/tune_baselines.py, docs/comparison.md):
+  // scenario-1 settling time <= NFTSMC's 1.937 s: SMC w = 2.25 (1.895 s), IBS-SMC w = 2.65 (1.900 s).
+  set_baseline_gains<T>(p, kBaselineAttitudeRatio<T> * T(2.25), T(2.25),
+                        kBaselineAttitudeRatio<T> * T(2.65), T(2.65));
   return p;
 }
 
@@ -100,6 +177,12 @@ template <class T> Params<T> flight_params() {
   p.position.eps_limit = T(1.0);
   p.inner_rate_hz = T(1000);
   p.outer_rate_hz = T(250);
+  // Baseline bandwidths from the tuning rule (tools/tune_baselines.py, docs/comparison.md), rerun
+  // after the 45 deg tilt limit and the 1 m error clamp: NFTSMC settles in 4.258 s; SMC w = 1.15
+  // (4.091 s), IBS-SMC w = 1.95 (4.163 s). (Before: 2.969 s; SMC 1.60, IBS-SMC 2.85, which loses
+  // control with the new limits.)
+  set_baseline_gains<T>(p, kBaselineAttitudeRatio<T> * T(1.15), T(1.15),
+                        kBaselineAttitudeRatio<T> * T(1.95), T(1.95));
   return p;
 }
 
