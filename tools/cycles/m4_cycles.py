@@ -352,6 +352,8 @@ class Analysis:
         self.branch_dir = {}              # cond branch addr -> set of {"taken", "not"}
         self.it_dir = {}                  # IT-block insn addr -> set of {"exec", "skip"}
         self.labels = {}
+        self.profile = False              # exclusive pessimistic cycles per function (--profile)
+        self.fcache = {}
 
     def func_of(self, a):
         import bisect
@@ -366,6 +368,7 @@ class Analysis:
         blocks = {}
         stack = []   # [(return_addr, active labels tuple)]
         active = ()
+        prof = {}
         prev_ls = False
         it_pending = []
         n = len(trace)
@@ -417,10 +420,17 @@ class Analysis:
                 tot[p] += c
                 for blk in cur:
                     blocks.setdefault(blk, [0, 0])[p] += c
+            if self.profile:
+                fn = self.fcache.get(a)
+                if fn is None:
+                    fn = self.fcache[a] = self.func_of(a) or "?"
+                prof[fn] = prof.get(fn, 0) + c
             prev_ls = ins.kind == "ls" and not ins.writes_pc
         # an IT block left open at the end of the trace: its remaining instructions were skipped
         tot[0] += len(it_pending)
         tot[1] += len(it_pending)
+        if self.profile:
+            blocks["_profile"] = prof
         ctl = [blocks.get("outer_step", [0, 0]), blocks.get("inner_step", [0, 0])]
         if not (ctl[0][1] or ctl[1][1]) and any(b in blocks for b in STEP_BLOCKS):
             # a bench_step run (outer_step/inner_step inlined into the entry): the rest is the glue
@@ -601,21 +611,25 @@ def block_cases():
 
 
 # ---------------------------------------------------------------- sweep
-def sweep(elf_path, quick, want_cov):
+def sweep(elf_path, quick, want_cov, profile=False):
     elf = Elf(elf_path)
     m = Machine(elf)
     funcs = sorted((s["value"] & ~1, (s["value"] & ~1) + s["size"], s["name"]) for s in elf.functions())
     dm = demangle([f[2] for f in funcs])
     funcs = [(a, b, dm[n]) for a, b, n in funcs]
     an = Analysis(m, funcs)
+    an.profile = profile
     results = {}
     for pid, pinfo in PARAMS.items():
         m.boot(pid)
-        r = dict(step=[], tick=[], outer=[], inner=[], blocks_worst={}, blocks_case={})
+        r = dict(step=[], tick=[], outer=[], inner=[], blocks_worst={}, blocks_case={}, profile={})
         worst = {}
 
         def keep(kind, name, res):
             r[kind].append(dict(case=name, opt=res["opt"], pess=res["pess"], insns=res["insns"]))
+            prof = res["blocks"].pop("_profile", None)
+            if prof is not None and res["pess"] >= r["profile"].get(kind, (0, None))[0]:
+                r["profile"][kind] = (res["pess"], prof, name)
             if kind in ("step", "tick"):
                 for b, (o, p) in res["blocks"].items():
                     w = r["blocks_worst"].setdefault(kind, {}).setdefault(b, [0, 0])
@@ -816,6 +830,8 @@ def main():
     ap.add_argument("--quick", action="store_true", help="shorter sweep (no long failsafe sequences, fewer random states)")
     ap.add_argument("--coverage", action="store_true", help="print the coverage report")
     ap.add_argument("--json", help="write the summary here")
+    ap.add_argument("--profile", action="store_true",
+                    help="print exclusive pessimistic cycles per function of the worst step and tick")
     ap.add_argument("--markdown", help="write the per-block tables here")
     ap.add_argument("--coverage-out", help="write the coverage report here")
     a = ap.parse_args()
@@ -826,8 +842,16 @@ def main():
         variants.append(("naive", a.naive_elf))
     variants.append((a.name or ("fast" if a.naive_elf else "bench"), a.elf))
     for v, path in variants:
-        res, cov = sweep(path, a.quick, a.coverage or bool(a.coverage_out))
+        res, cov = sweep(path, a.quick, a.coverage or bool(a.coverage_out), a.profile)
         summaries[v] = summarize(res)
+        if a.profile:
+            for pname, r in res.items():
+                for kind, (tot, prof, case) in sorted(r["profile"].items()):
+                    if kind not in ("step", "tick"):
+                        continue
+                    print(f"== [{v}] {pname} worst {kind} ({case}): {tot} pessimistic cycles, exclusive per function")
+                    for fn, c in sorted(prof.items(), key=lambda x: -x[1])[:14]:
+                        print(f"  {c:6d}  {100.0 * c / tot:5.1f} %  {fn[:100]}")
         covs[v] = cov
     names = [v for v, _ in variants]
     for v in names:
