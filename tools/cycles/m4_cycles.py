@@ -663,6 +663,29 @@ def sweep(elf_path, quick, want_cov, profile=False):
                 res = an.run(m.call("bench_tick"))
                 keep("tick", f"{name} #{k}", res)
         results[pinfo["name"]] = r
+        if not quick:
+            # the baseline controllers (Params::controller != NFTSMC): measured for coverage and
+            # reported, not gated
+            for kind, kname in ((1, "ibs_smc"), (2, "smc"), (3, "smc_ndo")):
+                m.boot(pid | kind << 8)
+                worst = [0, 0, 0, 0]
+                for name, prev, cur in step_cases(True):
+                    m.call("bench_reset")
+                    m.write_input(prev)
+                    an.run(m.call("bench_step"))
+                    m.write_input(cur)
+                    res = an.run(m.call("bench_step"))
+                    worst[0], worst[1] = max(worst[0], res["opt"]), max(worst[1], res["pess"])
+                for tname, seq in tick_sequences(pinfo, True)[:1]:
+                    m.boot(pid | kind << 8)
+                    for action, case in seq:
+                        if action == "arm":
+                            an.run(m.call("bench_arm"))
+                            continue
+                        m.write_input(case)
+                        res = an.run(m.call("bench_tick"))
+                        worst[2], worst[3] = max(worst[2], res["opt"]), max(worst[3], res["pess"])
+                r.setdefault("kinds", {})[kname] = worst
     cov = None
     if want_cov:
         def ctrl(name):
@@ -748,6 +771,8 @@ def summarize(results):
                 d[kind] = dict(opt=wo["opt"], pess=wp["pess"], worst_case=wp["case"], cases=len(r[kind]),
                                insns=wp["insns"])
         d["blocks"] = r["blocks_worst"]
+        if "kinds" in r:
+            d["kinds"] = r["kinds"]
         s[pname] = d
     return s
 
@@ -790,6 +815,13 @@ def markdown(summaries, variants):
         for rate in (1000.0, 16000.0):
             lines.append(f"| at {rate / 1000:g} kHz | " + " | ".join(
                 f"{100.0 * summaries[v][pname]['tick']['pess'] * rate / CPU_HZ:.1f} %" for v in variants) + " |")
+        if all("kinds" in summaries[v][pname] for v in variants):
+            lines.append("\nBaseline controllers (`Params::controller`; quick step cases and nominal ticks, not gated):\n")
+            lines.append("| controller | " + " | ".join(f"{v} step opt | {v} step pess | {v} ISR pess" for v in variants) + " |")
+            lines.append("|---|" + "---:|---:|---:|" * len(variants))
+            for kname in ("ibs_smc", "smc", "smc_ndo"):
+                lines.append(f"| {kname} | " + " | ".join(
+                    "{0} | {1} | {3}".format(*summaries[v][pname]["kinds"][kname]) for v in variants) + " |")
         for v in variants:
             d = summaries[v][pname]
             lines.append(f"\n{v}: worst step case `{d['step']['worst_case']}`, worst tick case `{d['tick']['worst_case']}`"

@@ -5,8 +5,9 @@
 // the Cortex-M4 TRM timings. See docs/cycles.md.
 //
 // Entry points (all take no argument except bench_init):
-//   bench_init(params_id)  0: flight_params (1 kHz inner / 250 Hz outer)
-//                          1: paper_params  (16 kHz inner / 1 kHz outer)
+//   bench_init(arg)        arg & 0xFF: 0 flight_params (1 kHz inner / 250 Hz outer)
+//                                      1 paper_params  (16 kHz inner / 1 kHz outer)
+//                          arg >> 8:   Params::controller (0 NFTSMC, 1 IBS-SMC, 2 SMC, 3 SMC+NDO)
 //   bench_step()           Controller<float>::outer_step + inner_step on g_bench_in.x / .ref
 //   bench_outer(), bench_inner()   the two halves separately
 //   bench_tick()           ControlTask<float>::tick() with a stub HAL fed from g_bench_in
@@ -148,10 +149,11 @@ void BenchHal::write_telemetry(const hal::TelemetryRecord& rec) {
 
 extern "C" {
 
-__attribute__((noinline, used)) void bench_init(std::uint32_t params_id) {
-  g_bench_params_id = params_id;
-  const bool paper = params_id == 1;
+__attribute__((noinline, used)) void bench_init(std::uint32_t arg) {
+  g_bench_params_id = arg;
+  const bool paper = (arg & 0xFFu) == 1;
   g_params = new (g_params_mem) Params<float>(paper ? paper_params<float>() : flight_params<float>());
+  g_params->controller = ControllerKind(arg >> 8);
   const float inner_hz = paper ? 16000.0f : 1000.0f;
   const float outer_hz = paper ? 1000.0f : 250.0f;
   g_ctrl = new (g_ctrl_mem) Ctrl(*g_params, inner_hz, outer_hz);
