@@ -714,6 +714,9 @@ def tick_sequences(pinfo, quick):
     nominal = [("arm", None)] + [("tick", dict(ok, gyro=[0.01 * k, -0.02, 0.03 + 0.001 * k])) for k in range(div + 2)]
     seqs.append(("nominal armed (outer + inner ticks)", nominal))
     seqs.append(("disarmed", [("tick", ok), ("tick", ok)]))
+    seqs.append(("armed before any valid sample", [("arm", None), ("tick", dict(ok, imu_fresh=0, pose_fresh=0)),
+                                                    ("tick", dict(ok, gyro=[NAN] * 3, pose_pos=[NAN] * 3)),
+                                                    ("tick", dict(ok, pose_fresh=0)), ("tick", ok)]))
     seqs.append(("non-finite IMU / pose", [("arm", None), ("tick", ok), ("tick", nan_g), ("tick", inf_p),
                                            ("tick", nan_e), ("tick", dict(ok, gyro=[INF, -INF, NAN], pose_vel=[NAN] * 3))]))
     seqs.append(("implausible samples", [("arm", None), ("tick", ok), ("tick", dict(ok, gyro=[40, 0, 0])),
@@ -753,6 +756,13 @@ def tick_sequences(pinfo, quick):
         seq = [("arm", None)] + [("tick", dict(ok, pose_euler=[1.3, 0, 0], gyro=[0.01 * (k % 7), 0, 0]))
                                  for k in range(53)]
         seqs.append(("loss of control (tilt)", seq))
+        seq = [("arm", None)] + [("tick", dict(ok, pose_euler=[0, 1.3 if k % 2 else -1.3, 0], gyro=[0.01 * (k % 7), 0, 0]))
+                                 for k in range(53)]
+        seqs.append(("loss of control (pitch)", seq))
+        seq = [("arm", None)] + [("tick", dict(ok, gyro=[30.0, -0.01 * (k % 5), 30.0])) for k in range(53)]
+        seqs.append(("loss of control (rate)", seq))
+        seq = [("tick", dict(ok, pose_euler=[1.3, 0, 0], gyro=[0.01 * (k % 7), 0, 0])) for k in range(53)]
+        seqs.append(("loss of control while disarmed", seq))
         # stuck gyro (identical samples for frozen_imu_ticks = 250)
         seq = [("arm", None)] + [("tick", ok)] * 253
         seqs.append(("frozen gyro", seq))
