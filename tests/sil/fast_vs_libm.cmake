@@ -1,0 +1,11 @@
+foreach(v FAST LIBM)
+  execute_process(COMMAND "${${v}}" --scenario 2 --params flight --out "${OUT}/${v}" RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${v} run failed (${rc})")
+  endif()
+endforeach()
+execute_process(COMMAND "${CMP}" "${OUT}/FAST/timeseries.csv" "${OUT}/LIBM/timeseries.csv" 1e-3 1e-3
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fast-math trajectory differs from the libm one beyond the tolerance")
+endif()
