@@ -30,7 +30,7 @@ ExternalProject_Add(qc_pil_firmware
   BINARY_DIR ${QC_PIL_FW_DIR}
   CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
              -DCMAKE_BUILD_TYPE=Release -DQC_ARM_TOOLCHAIN_DIR=${QC_ARM_TOOLCHAIN_DIR}
-  BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target qc_fw_pil qc_fw_qemu_smoke
+  BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target qc_fw_pil qc_fw_qemu_smoke qc_fw
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON
   BUILD_BYPRODUCTS ${QC_PIL_ELF} ${QC_PIL_FW_DIR}/bin/qc_fw_qemu_smoke.elf)
@@ -57,3 +57,12 @@ add_test(NAME pil_fw_qemu_smoke
           -DFEED=$<TARGET_FILE:pil_pose_feed> -DQEMU_TIMEOUT=30
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fw_smoke.cmake)
 set_tests_properties(pil_fw_qemu_smoke PROPERTIES TIMEOUT 60 LABELS pil)
+
+# Worst-case stack of the flight image (qc_fw, built above) from -fcallgraph-info=su, against the
+# stack the linker reserves (tools/stack_bound.py states the model; the figures print).
+find_program(QC_PYTHON3_DEBIAN NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(QC_PYTHON3_DEBIAN)
+  add_test(NAME static.isr_stack_bound
+           COMMAND ${QC_PYTHON3_DEBIAN} ${PROJECT_SOURCE_DIR}/tools/stack_bound.py ${QC_PIL_FW_DIR}
+                   --elf ${QC_PIL_FW_DIR}/bin/qc_fw.elf --check)
+endif()
