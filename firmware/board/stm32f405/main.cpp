@@ -6,6 +6,18 @@
 
 #include "qc/app/control_task.hpp"
 #include "qc/core/params.hpp"
+
+// Image configuration (set per image target in CMake): the parameter set and the loop rates.
+// Default: flight set, 1 kHz inner, 250 Hz outer. qc_fw_paper16k: paper set, 16 kHz / 1 kHz.
+#ifndef QC_FW_PAPER_PARAMS
+#define QC_FW_PAPER_PARAMS 0
+#endif
+#ifndef QC_FW_INNER_HZ
+#define QC_FW_INNER_HZ 1000
+#endif
+#ifndef QC_FW_OUTER_DIVIDER
+#define QC_FW_OUTER_DIVIDER 4
+#endif
 #include "qc/hal/stm32f4/board_hal.hpp"
 #include "qc/hal/stm32f4/fault.hpp"
 #include "fw_hooks.hpp"
@@ -73,12 +85,12 @@ int main() {
   g_clock = clk;
   dwt_init();
 
-  const auto* params = new (g_params_mem) qc::Params<float>(qc::flight_params<float>());
+  const auto* params = new (g_params_mem) qc::Params<float>(QC_FW_PAPER_PARAMS ? qc::paper_params<float>() : qc::flight_params<float>());
   BoardConfig bc;
   bc.protocol = MotorProtocol::Dshot600;  // or OneShot125 / Pwm400
   bc.rotor_min = params->airframe.rotor_min;
   bc.rotor_max = params->airframe.rotor_max;
-  bc.inner_rate_hz = 1000;
+  bc.inner_rate_hz = QC_FW_INNER_HZ;
   g_hal = new (g_hal_mem) Stm32Hal(bc);
   // A clock fault is recorded but does not lock: HSI + PLL still gives 168 MHz; raw HSI
   // (PLL failure) runs every rate-derived timer correctly but with less CPU headroom.
@@ -86,8 +98,14 @@ int main() {
 
   qc::app::TaskConfig tc;
   tc.inner_rate_hz = float(bc.inner_rate_hz);
-  tc.outer_divider = 4;  // 250 Hz outer loop
+  tc.outer_divider = QC_FW_OUTER_DIVIDER;
   tc.cycle_budget = clk.sysclk_hz / bc.inner_rate_hz;
+  // The task's hold times are in ticks (defaults for 1 kHz): keep them the same in milliseconds.
+  const std::uint32_t ticks_per_ms = bc.inner_rate_hz / 1000u;
+  tc.sample_hold_ticks *= ticks_per_ms;
+  tc.frozen_imu_ticks *= ticks_per_ms;
+  tc.loc_ticks *= ticks_per_ms;
+  tc.failsafe.descend_max_ticks *= ticks_per_ms;
   g_task = new (g_task_mem) Task(*g_hal, *params, tc);
 
   control_timer_start(clk.apb1_timer_hz, bc.inner_rate_hz, board::PRIO_CONTROL);

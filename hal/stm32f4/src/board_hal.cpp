@@ -88,7 +88,10 @@ ArmState Stm32Hal::update_arming(bool control_ok) {
   in.imu_ok = imu_ok_ && imu_seq_ != 0 && now - imu_last_us_ <= cfg_.imu_timeout_ms * 1000u;
   in.control_ok = control_ok;
   in.fault = fault_;
-  return arming_.step(in, 1000u / cfg_.inner_rate_hz);
+  arming_us_ += 1000000u / cfg_.inner_rate_hz;  // exact at 1 kHz and at 16 kHz (62.5 -> 62 us: 0.8 % slow)
+  const std::uint32_t dt_ms = arming_us_ / 1000u;
+  arming_us_ %= 1000u;
+  return arming_.step(in, dt_ms);
 }
 
 void Stm32Hal::write_actuators(const ActuatorCommand& cmd) {

@@ -74,6 +74,7 @@ class Stm32Hal final : public Hal {
   std::uint32_t pose_seq_read_ = 0, pose_last_us_ = 0, crc_at_last_good_ = 0;
 
   std::uint32_t tick_ = 0;
+  std::uint32_t arming_us_ = 0;  // sub-millisecond remainder of the arming clock
   static constexpr std::uint32_t kTelemRing = 1024;  // power of two
   std::uint8_t ring_[kTelemRing] = {};
   volatile std::uint32_t ring_head_ = 0, ring_tail_ = 0;
