@@ -161,6 +161,11 @@ __attribute__((noinline, used)) void bench_init(std::uint32_t arg) {
   app::TaskConfig cfg;
   cfg.inner_rate_hz = inner_hz;
   cfg.outer_divider = std::uint32_t(inner_hz / outer_hz + 0.5f);
+  // As the flight image (main.cpp): overrun counting on at one period of 168 MHz cycles. The hold
+  // times stay at their tick defaults for both rates (the flight image scales them to keep the
+  // milliseconds; their per-tick cost does not depend on the thresholds, and the long failsafe
+  // sequences of the sweep would otherwise need 16x the ticks at 16 kHz).
+  cfg.cycle_budget = std::uint32_t(168e6f / inner_hz);
   g_task = new (g_task_mem) Task(*g_hal, *g_params, cfg);
   g_blk = new (g_blocks_mem) Blocks{ndo_discretise(g_params->ndo_attitude, 1.0f / inner_hz),
                                     ndo_discretise(g_params->ndo_position, 1.0f / outer_hz),
