@@ -54,8 +54,7 @@ AttitudeLawOutput<T> attitude_nftsmc(const AttitudeNftsmcParams<T>& p, const Vec
                                      const Vec3<T>& drift, const Vec3<T>& d_hat) {
   AttitudeLawOutput<T> out;
   for (int i = 0; i < 3; ++i) {
-    T e = angle(i) - ref.angle(i);
-    if (i == 2) e = wrap_pi(e);
+    const T e = attitude_angle_error<T>(angle, ref.angle, i);
     const T edot = rate(i) - ref.rate(i);
     out.e(i) = e;
     out.edot(i) = edot;

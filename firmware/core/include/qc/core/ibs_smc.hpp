@@ -99,8 +99,7 @@ AttitudeLawOutput<T> attitude_ibs_smc(const IbsSmcAttitudeParams<T>& p, const Ib
   AttitudeLawOutput<T> out;
   const IbsSmcGains<T>& g = p.gains;
   for (int i = 0; i < 3; ++i) {
-    T e = angle(i) - ref.angle(i);
-    if (i == 2) e = wrap_pi(e);
+    const T e = attitude_angle_error<T>(angle, ref.angle, i);
     out.e(i) = e;
     out.edot(i) = rate(i) - ref.rate(i);
     out.u(i) = ibs_smc_channel(g.c1(i), g.k(i), g.lambda(i), g.eta(i), g.boundary_layer, -e, st.chi(i),

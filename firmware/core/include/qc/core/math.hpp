@@ -57,6 +57,12 @@ template <class T> inline T wrap_pi(T a) {
   return w;
 }
 
+// Attitude error of channel i (0 roll, 1 pitch, 2 yaw): angle - reference, yaw wrapped to [-pi, pi).
+template <class T, class V> inline T attitude_angle_error(const V& angle, const V& ref, int i) {
+  const T e = angle(i) - ref(i);
+  return i == 2 ? wrap_pi(e) : e;
+}
+
 // NaN/Inf are replaced by `fallback`; finite values are clamped to [-limit, limit].
 template <class T> inline T finite_clamp(T x, T limit, T fallback = T(0)) {
   if (!std::isfinite(x)) return fallback;

@@ -68,8 +68,7 @@ AttitudeLawOutput<T> attitude_smc(const SmcAttitudeParams<T>& p, const Vec3<T>& 
   AttitudeLawOutput<T> out;
   const SmcGains<T>& g = p.gains;
   for (int i = 0; i < 3; ++i) {
-    T e = angle(i) - ref.angle(i);
-    if (i == 2) e = wrap_pi(e);
+    const T e = attitude_angle_error<T>(angle, ref.angle, i);
     const T edot = rate(i) - ref.rate(i);
     out.e(i) = e;
     out.edot(i) = edot;
