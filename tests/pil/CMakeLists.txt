@@ -60,8 +60,9 @@ set_tests_properties(pil_fw_qemu_smoke PROPERTIES TIMEOUT 60 LABELS pil)
 
 # Worst-case stack of the flight image (qc_fw, built above) from -fcallgraph-info=su, against the
 # stack the linker reserves (tools/stack_bound.py states the model; the figures print).
+# (Host preset only: the target's stack does not depend on the host sanitizers.)
 find_program(QC_PYTHON3_DEBIAN NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(QC_PYTHON3_DEBIAN)
+if(QC_PYTHON3_DEBIAN AND NOT QC_SANITIZE)
   add_test(NAME static.isr_stack_bound
            COMMAND ${QC_PYTHON3_DEBIAN} ${PROJECT_SOURCE_DIR}/tools/stack_bound.py ${QC_PIL_FW_DIR}
                    --elf ${QC_PIL_FW_DIR}/bin/qc_fw.elf --check)
