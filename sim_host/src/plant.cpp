@@ -45,6 +45,17 @@ std::array<double, 3> Plant::body_rates() const {
   return {r[0] - st * r[2], cf * r[1] + sf * ct * r[2], -sf * r[1] + cf * ct * r[2]};
 }
 
+std::array<double, 3> Plant::specific_force() const {
+  const double cf = std::cos(x_.euler[0]), sf = std::sin(x_.euler[0]);
+  const double ct = std::cos(x_.euler[1]), st = std::sin(x_.euler[1]);
+  const double cp = std::cos(x_.euler[2]), sp = std::sin(x_.euler[2]);
+  const double f[3] = {last_accel_[0], last_accel_[1], last_accel_[2] + af_.gravity};
+  // Rows of R^T for R = Rz(psi) Ry(theta) Rx(phi).
+  return {ct * cp * f[0] + ct * sp * f[1] - st * f[2],
+          (sf * st * cp - cf * sp) * f[0] + (sf * st * sp + cf * cp) * f[1] + sf * ct * f[2],
+          (cf * st * cp + sf * sp) * f[0] + (cf * st * sp - sf * cp) * f[1] + cf * ct * f[2]};
+}
+
 // Corrected Eq.(1) with Eq.(2)'s lumped disturbances added per channel.
 PlantState Plant::derivative(const PlantState& x, const Disturbance& d) const {
   const std::array<double, 4> u = applied_u(x);

@@ -18,7 +18,7 @@ ScenarioSpec scenario_spec(int id) {
     case 3:
       s.random_sigma_att = 0.3;
       s.random_sigma_pos = 0.3;
-      s.noise = NoiseSigmas{1e-3, 5e-3, 2e-3, 5e-3};
+      s.noise = NoiseSigmas{1e-3, 5e-3, 2e-3, 5e-3, 0.05};
       break;
     default:
       throw std::invalid_argument("scenario must be 1, 2 or 3");

@@ -1,5 +1,5 @@
 # SIL regression: the firmware's ControlTask flying the plant through the host HAL.
-qc_add_gtest(test_sil test_sil_regression.cpp test_fault_injection.cpp)
+qc_add_gtest(test_sil test_sil_regression.cpp test_fault_injection.cpp test_plant.cpp)
 
 # The fast kernels (QC_FAST_MATH=1, sim_host) against libm (sim_host_libm) on the same flight.
 # Tolerance: 1 mm and 1 mrad over 20 s of scenario 2. Measured: 1e-5 m (the CSV resolution at

@@ -39,6 +39,7 @@ template <class T> void ControlTask<T>::update_estimate() {
     const Vec3<T> g = vec<T>(imu.gyro);
     if (gyro_plausible(est_, g)) {
       gyro_ = g;
+      accel_ = vec<T>(imu.accel);  // the attitude filter checks it (finite, near 1 g) itself
       imu_age_ = 0;
       have_imu_ = true;
     } else {
@@ -64,9 +65,8 @@ template <class T> void ControlTask<T>::update_estimate() {
     }
   }
   x_.euler_rate = body_to_euler_rates(x_.euler, gyro_, est_.cos_theta_min);
-  if (!pose_ok && have_pose_) {  // dead-reckon between (or across missing) pose samples
-    x_.euler += x_.euler_rate * dt_;
-    x_.euler(2) = wrap_pi(x_.euler(2));
+  if (!pose_ok && have_pose_) {  // between (or across missing) pose samples: IMU-only attitude
+    x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, dt_);
     x_.pos += x_.vel * dt_;
   }
   if (imu_age_ > 0 || pose_age_ > 0) ++stats_.stale_ticks;

@@ -17,10 +17,11 @@ float HostHal::noisy(double value, double sigma) {
 
 void HostHal::read_imu(ImuSample& out) {
   const auto pqr = plant_.body_rates();
+  const auto f = plant_.specific_force();
   out.t_us = micros();
   for (int i = 0; i < 3; ++i) {
     out.gyro[i] = noisy(pqr[i], noise_.gyro);
-    out.accel[i] = 0.0f;  // not used by the laws yet
+    out.accel[i] = noisy(f[i], noise_.accel);
   }
   out.fresh = true;
   if (!fault_.active(now_s())) return;

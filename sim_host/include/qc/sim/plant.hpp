@@ -33,6 +33,9 @@ class Plant {
   std::array<double, 4> applied_u(const PlantState& x) const;
   // Body rates p, q, r from the Euler rates (what a gyro measures).
   std::array<double, 3> body_rates() const;
+  // Specific force in body axes (what an accelerometer measures), from the acceleration at the
+  // start of the last step: R^T (a + [0 0 g]).
+  std::array<double, 3> specific_force() const;
   const Airframe<double>& airframe() const { return af_; }
   // Actuator fault: rotor `index` (0..3) held at `speed` rad/s whatever it is commanded (-1: none).
   void set_rotor_fault(int index, double speed) { fault_rotor_ = index; fault_speed_ = speed; }
@@ -44,6 +47,7 @@ class Plant {
   ActuatorMode mode_;
   std::array<double, 4> u_cmd_{}, rotor_cmd_{};
   int fault_rotor_ = -1;
+  std::array<double, 3> last_accel_{};
   double fault_speed_ = 0;
   PlantState x_{};
 };
@@ -52,6 +56,7 @@ PlantState plant_axpy(const PlantState& x, double h, const PlantState& k);
 
 template <class DistFn> void Plant::step(double t, double h, const DistFn& d) {
   const PlantState k1 = derivative(x_, d(t));
+  last_accel_ = k1.vel;
   const PlantState k2 = derivative(plant_axpy(x_, 0.5 * h, k1), d(t + 0.5 * h));
   const PlantState k3 = derivative(plant_axpy(x_, 0.5 * h, k2), d(t + 0.5 * h));
   const PlantState k4 = derivative(plant_axpy(x_, h, k3), d(t + h));

@@ -11,6 +11,7 @@ namespace qc::sim {
 
 struct NoiseSigmas {
   double angle = 0, gyro = 0, pos = 0, vel = 0;  // [rad], [rad/s], [m], [m/s]
+  double accel = 0;                              // [m/s^2]
 };
 
 struct ScenarioSpec {

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "qc/app/failsafe.hpp"
+#include "qc/core/attitude_filter.hpp"
 #include "qc/core/controller.hpp"
 #include "qc/core/estimator.hpp"
 #include "qc/hal/hal.hpp"
@@ -79,6 +80,8 @@ template <class T> class ControlTask {
   std::uint32_t imu_age_ = 0, pose_age_ = 0;
   bool have_imu_ = false, have_pose_ = false;
   Vec3<T> gyro_ = Vec3<T>::Zero();
+  Vec3<T> accel_ = Vec3<T>::Zero();
+  AttitudeFilterParams<T> att_filter_{};
   hal::ActuatorCommand cmd_{};
   hal::TelemetryRecord rec_{};
 };
