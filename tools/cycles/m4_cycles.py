@@ -78,8 +78,8 @@ MAX_INSNS = 3_000_000
 FIELDS = [("euler", 3), ("euler_rate", 3), ("pos", 3), ("vel", 3), ("ref_pos", 3), ("ref_vel", 3),
           ("ref_acc", 3), ("ref_yaw", 1), ("ref_yaw_rate", 1), ("ref_yaw_acc", 1), ("gyro", 3),
           ("imu_fresh", -1), ("pose_pos", 3), ("pose_vel", 3), ("pose_euler", 3), ("pose_fresh", -1),
-          ("d_hat", 3), ("drift", 3), ("u_mix", 4), ("u_thrust", 3), ("psi", 1)]
-INPUT_WORDS = 52
+          ("d_hat", 3), ("drift", 3), ("u_mix", 4), ("u_thrust", 3), ("psi", 1), ("accel", 3)]
+INPUT_WORDS = 55
 
 PARAMS = {0: dict(name="flight", inner_hz=1000.0, outer_hz=250.0),
           1: dict(name="paper", inner_hz=16000.0, outer_hz=1000.0)}
@@ -704,7 +704,7 @@ def sweep(elf_path, quick, want_cov, profile=False):
 
 def tick_sequences(pinfo, quick):
     """(name, [(action, case)]) for the ISR body. Each starts from a freshly built task."""
-    ok = dict(gyro=[0.01, -0.02, 0.03], imu_fresh=1, pose_pos=[0, 1, 0], pose_vel=[1, 0, 3],
+    ok = dict(gyro=[0.01, -0.02, 0.03], accel=[0.0, 0.0, 9.81], imu_fresh=1, pose_pos=[0, 1, 0], pose_vel=[1, 0, 3],
               pose_euler=[0, 0, PI / 3], pose_fresh=1)
     div = int(pinfo["inner_hz"] / pinfo["outer_hz"] + 0.5)
     nan_g = dict(ok, gyro=[NAN, 0, 0])
@@ -743,6 +743,12 @@ def tick_sequences(pinfo, quick):
     seqs.append(("stale samples (dead reckoning)", [("arm", None), ("tick", ok),
                                                      ("tick", dict(ok, imu_fresh=0, pose_fresh=0)),
                                                      ("tick", dict(ok, pose_fresh=0))]))
+    # between pose samples the attitude comes from the IMU filter: accelerometer near 1 g (used),
+    # far from it, and non-finite (both ignored)
+    seqs.append(("pose missing, IMU attitude filter", [("arm", None), ("tick", ok)] +
+                 [("tick", dict(ok, pose_fresh=0, accel=a)) for a in
+                  ([0.5, -0.4, 9.7], [3.0, 2.0, 8.0], [0.0, 0.0, 2.0], [NAN, 0.0, 9.81], [INF, 0.0, 0.0],
+                   [-9.0, 0.5, 1.0], [0.0, 0.0, -9.81])]))
     seqs.append(("large angles and rates", [("arm", None), ("tick", dict(ok, gyro=[34, -34, 34], pose_euler=[1.39, -1.39, 3.1],
                                                                              pose_vel=[49, -49, 49], pose_pos=[100, -100, 100]))] +
                  [("tick", dict(ok, gyro=[34, -34, 34], pose_euler=[1.39, -1.39, 3.1], pose_vel=[49, -49, 49],

@@ -39,8 +39,9 @@ struct BenchInput {
   float u_mix[4];                                           // mixer input U1..U4    44..47
   float u_thrust[3];                                        // Eq.(39) input Ux Uy Uz 48..50
   float psi;                                                // Eq.(39) yaw           51
+  float accel[3];                                           // IMU specific force    52..54
 };
-static_assert(sizeof(BenchInput) == 52 * 4, "layout must match tools/cycles/m4_cycles.py");
+static_assert(sizeof(BenchInput) == 55 * 4, "layout must match tools/cycles/m4_cycles.py");
 
 using Task = app::ControlTask<float>;
 using Ctrl = Controller<float>;
@@ -117,7 +118,7 @@ Reference<float> input_ref() {
 void BenchHal::read_imu(hal::ImuSample& out) {
   for (int i = 0; i < 3; ++i) {
     out.gyro[i] = g_bench_in.gyro[i];
-    out.accel[i] = 0.0f;
+    out.accel[i] = g_bench_in.accel[i];
   }
   out.fresh = g_bench_in.imu_fresh != 0;
   out.t_us = 0;
