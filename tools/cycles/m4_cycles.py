@@ -690,7 +690,7 @@ def sweep(elf_path, quick, want_cov, profile=False):
     if want_cov:
         def ctrl(name):
             return (name.startswith(("qc::", "(anonymous namespace)::BenchHal", "bench_")) or "qc::" in name) and not any(
-                x in name for x in ("discretise", "ControlTask(", "paper_params", "Controller<float>::reset", "bench_init",
+                x in name for x in ("discretise", "ControlTask(", "Controller<float>::Controller(", "paper_params", "Controller<float>::reset", "bench_init",
                                     "fault_enter", "motors_emergency_stop", "~"))
 
         def libm(name):
