@@ -16,7 +16,8 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
     : hal_(hal),
       cfg_(cfg),
       ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)),
-      dt_(T(1) / T(cfg.inner_rate_hz)) {}
+      dt_(T(1) / T(cfg.inner_rate_hz)),
+      period_s_(1.0 / double(cfg.inner_rate_hz)) {}
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
 // estimate (attitude by the Euler rates, position by the velocity) for a bounded time.

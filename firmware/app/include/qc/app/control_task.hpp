@@ -56,7 +56,7 @@ template <class T> class ControlTask {
   const State<T>& estimate() const { return x_; }
   const Reference<T>& reference() const { return ref_; }
   const Controller<T>& controller() const { return ctrl_; }
-  double time_s() const { return double(stats_.ticks) / double(cfg_.inner_rate_hz); }
+  double time_s() const { return double(stats_.ticks) * period_s_; }
 
  private:
   void update_estimate();
@@ -68,6 +68,7 @@ template <class T> class ControlTask {
   Controller<T> ctrl_;
   EstimatorParams<T> est_{};
   T dt_;
+  double period_s_;
   State<T> x_{};
   Reference<T> ref_{};
   FailsafeState fs_{};

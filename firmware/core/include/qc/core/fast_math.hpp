@@ -27,6 +27,12 @@ inline float from_bits(std::uint32_t u) {
   std::memcpy(&x, &u, sizeof x);
   return x;
 }
+// floor for |x| < 2^31 by one float->int conversion (VCVT; newlib's floorf is an out-of-line
+// call, the M4 FPU has no rounding instruction). Callers keep x in range.
+inline float floor_small(float x) {
+  const float t = float(static_cast<std::int32_t>(x));  // rounds towards zero
+  return t > x ? t - 1.0f : t;
+}
 }  // namespace detail
 
 // log2 x = e + log2 m, m in [sqrt(1/2), sqrt(2)); log2 m = (2/ln 2) atanh(t), t = (m-1)/(m+1),
@@ -49,7 +55,7 @@ inline float fast_log2(float x) {
 // (ln2/2)^8/8! < 5e-9.
 inline float fast_exp2(float y) {
   y = y < -126.0f ? -126.0f : (y > 127.0f ? 127.0f : y);
-  const float n = std::floor(y + 0.5f);
+  const float n = detail::floor_small(y + 0.5f);
   const float f = (y - n) * 0.693147181f;
   const float p = 1.0f + f * (1.0f + f * (0.5f + f * (1.66666672e-1f + f * (4.16666679e-2f +
                   f * (8.33333377e-3f + f * (1.38888892e-3f + f * 1.98412701e-4f))))));
@@ -102,7 +108,7 @@ inline float fast_asin(float x) {
 // |r| <= pi/4: sin to r^9 leaves r^11/11! < 2e-9, cos to r^8 leaves r^10/10! < 2.5e-8.
 inline void fast_sincos(float a, float& s, float& c) {
   if (!(std::fabs(a) <= 1e4f)) a = 0.0f;  // NaN/Inf/huge: defined, bounded (callers wrap first)
-  const float q = std::floor(a * 0.636619772f + 0.5f);
+  const float q = detail::floor_small(a * 0.636619772f + 0.5f);
   const float r = (a - q * 1.57079625f) - q * 7.54978995e-8f;
   const float r2 = r * r;
   const float sr = r * (1.0f + r2 * (-0.166666672f + r2 * (8.33333377e-3f + r2 * (-1.98412701e-4f + r2 * 2.75573188e-6f))));

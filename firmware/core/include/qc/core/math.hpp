@@ -1,6 +1,7 @@
 // Scalar helpers shared by the laws. Every function is total: finite in, finite out.
 #pragma once
 #include <cmath>
+#include <cstdint>
 
 #include "qc/core/fast_math.hpp"
 
@@ -50,8 +51,12 @@ template <class T> inline T sat(T s, T width) {
 // Wrap an angle to [-pi, pi) in bounded time (one floor; no fmod loop). Non-finite -> 0.
 template <class T> inline T wrap_pi(T a) {
   if (!std::isfinite(a)) return T(0);
+  if (a >= -kPi<T> && a < kPi<T>) return a;  // the common case: already wrapped
   const T two_pi = T(2) * kPi<T>;
-  T w = a - two_pi * std::floor((a + kPi<T>) / two_pi);
+  const T turns = (a + kPi<T>) * (T(1) / two_pi);
+  const T k = std::fabs(turns) < T(1e6) ? T(std::int64_t(turns) - (turns < T(std::int64_t(turns)) ? 1 : 0))
+                                        : std::floor(turns);
+  T w = a - two_pi * k;
   if (w >= kPi<T>) w -= two_pi;  // rounding at the upper edge
   if (w < -kPi<T>) w = -kPi<T>;
   return w;

@@ -29,7 +29,7 @@ template <class T> Reference<T> trajectory_at(const TrajectoryParams<T>& p, doub
   }
   const double two_pi = 6.283185307179586;
   const double wt = double(p.omega) * t_s;
-  const T phase = T(wt - two_pi * std::floor(wt / two_pi + 0.5));  // in [-pi, pi]
+  const T phase = T(wt - two_pi * std::floor(wt * (1.0 / two_pi) + 0.5));  // in [-pi, pi]
   T s, c;
   m::sincos(phase, s, c);
   const T w = p.omega, a = p.radius;
