@@ -10,6 +10,8 @@ function(qc_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/cross_firmware.cmake)
+
 # Each suite lives in its own folder with a CMakeLists.txt.
 foreach(sub unit sil cli static baselines pil fuzz cycles bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)

@@ -4,11 +4,6 @@
 # Cortex-M4 TRM tables. Gates: pessimistic worst case of the full control step and of the ISR
 # body within tests/cycles/budget.json, and no figure more than 5 % above tests/cycles/baseline.json.
 # Registered only if the arm toolchain and /usr/bin/python3 with unicorn and capstone exist.
-if(QC_ARM_TOOLCHAIN_DIR)
-  find_program(QC_CYC_ARM_GXX arm-none-eabi-g++ HINTS ${QC_ARM_TOOLCHAIN_DIR} NO_DEFAULT_PATH)
-else()
-  find_program(QC_CYC_ARM_GXX arm-none-eabi-g++)
-endif()
 set(QC_CYCLES_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-unicorn and python3-capstone")
 set(have_py FALSE)
 if(EXISTS ${QC_CYCLES_PYTHON})
@@ -18,27 +13,16 @@ if(EXISTS ${QC_CYCLES_PYTHON})
     set(have_py TRUE)
   endif()
 endif()
-if(NOT QC_CYC_ARM_GXX OR NOT have_py)
+if(NOT TARGET qc_cross_firmware OR NOT have_py)
   message(STATUS "tests/cycles: arm-none-eabi-g++ or ${QC_CYCLES_PYTHON} with unicorn+capstone not found: cycle gates not registered")
   return()
 endif()
 
-# The host build cross-builds the two bench images itself (as tests/pil does for the PIL image).
-include(ExternalProject)
-set(QC_CYC_FW_DIR ${CMAKE_BINARY_DIR}/cycles-firmware)
-set(QC_CYC_ELF_FAST ${QC_CYC_FW_DIR}/bin/qc_fw_bench.elf)
-set(QC_CYC_ELF_NAIVE ${QC_CYC_FW_DIR}/bin/qc_fw_bench_naive.elf)
-ExternalProject_Add(qc_cycles_firmware
-  SOURCE_DIR ${PROJECT_SOURCE_DIR}
-  BINARY_DIR ${QC_CYC_FW_DIR}
-  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
-             -DCMAKE_BUILD_TYPE=Release -DQC_ARM_TOOLCHAIN_DIR=${QC_ARM_TOOLCHAIN_DIR}
-  BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target qc_fw_bench qc_fw_bench_naive
-  INSTALL_COMMAND ""
-  BUILD_ALWAYS ON
-  BUILD_BYPRODUCTS ${QC_CYC_ELF_FAST} ${QC_CYC_ELF_NAIVE})
+# The bench images come from the shared cross build (tests/cross_firmware.cmake).
+set(QC_CYC_ELF_FAST ${QC_CROSS_FW_DIR}/bin/qc_fw_bench.elf)
+set(QC_CYC_ELF_NAIVE ${QC_CROSS_FW_DIR}/bin/qc_fw_bench_naive.elf)
 # A target in the default build, so `cmake --build --preset host` builds the images.
-add_custom_target(qc_cycles_images ALL DEPENDS qc_cycles_firmware)
+add_custom_target(qc_cycles_images ALL DEPENDS qc_cross_firmware)
 
 set(tool ${PROJECT_SOURCE_DIR}/tools/cycles/m4_cycles.py)
 set(check ${PROJECT_SOURCE_DIR}/tools/cycles/check_cycles.py)

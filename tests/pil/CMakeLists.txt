@@ -7,37 +7,20 @@ qc_add_gtest(pil_unit_tests fw_pure_test.cpp ${QC_FW_HAL_DIR}/src/pose_frame.cpp
 target_include_directories(pil_unit_tests PRIVATE ${QC_FW_HAL_DIR}/include
                            ${PROJECT_SOURCE_DIR}/firmware/board/stm32f405/pil)
 
-# ---- PIL: registered only if the arm toolchain and qemu-system-arm are available.
-set(QC_ARM_TOOLCHAIN_DIR "" CACHE PATH "Directory holding arm-none-eabi-gcc for the PIL image (empty: PATH)")
-if(QC_ARM_TOOLCHAIN_DIR)
-  find_program(QC_ARM_GXX arm-none-eabi-g++ HINTS ${QC_ARM_TOOLCHAIN_DIR} NO_DEFAULT_PATH)
-else()
-  find_program(QC_ARM_GXX arm-none-eabi-g++)
-endif()
+# ---- PIL: registered only if the arm toolchain and qemu-system-arm are available. The images
+# come from the shared cross build (tests/cross_firmware.cmake), so `cmake --build --preset host
+# && ctest --preset host` needs no separate firmware build.
 find_program(QC_QEMU_SYSTEM_ARM qemu-system-arm)
-if(NOT QC_ARM_GXX OR NOT QC_QEMU_SYSTEM_ARM)
+if(NOT TARGET qc_cross_firmware OR NOT QC_QEMU_SYSTEM_ARM)
   message(STATUS "tests/pil: arm-none-eabi-g++ or qemu-system-arm not found: PIL test not registered")
   return()
 endif()
-
-# The host build cross-builds the PIL image itself (same sources, arm toolchain) so that
-# `cmake --build --preset host && ctest --preset host` needs no separate firmware build.
-include(ExternalProject)
-set(QC_PIL_FW_DIR ${CMAKE_BINARY_DIR}/pil-firmware)
+set(QC_PIL_FW_DIR ${QC_CROSS_FW_DIR})
 set(QC_PIL_ELF ${QC_PIL_FW_DIR}/bin/qc_fw_pil.elf)
-ExternalProject_Add(qc_pil_firmware
-  SOURCE_DIR ${PROJECT_SOURCE_DIR}
-  BINARY_DIR ${QC_PIL_FW_DIR}
-  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
-             -DCMAKE_BUILD_TYPE=Release -DQC_ARM_TOOLCHAIN_DIR=${QC_ARM_TOOLCHAIN_DIR}
-  BUILD_COMMAND ${CMAKE_COMMAND} --build <BINARY_DIR> --target qc_fw_pil qc_fw_qemu_smoke qc_fw
-  INSTALL_COMMAND ""
-  BUILD_ALWAYS ON
-  BUILD_BYPRODUCTS ${QC_PIL_ELF} ${QC_PIL_FW_DIR}/bin/qc_fw_qemu_smoke.elf)
 
 add_executable(pil_compare pil_compare.cpp)
 qc_set_warnings(pil_compare)
-add_dependencies(pil_compare qc_pil_firmware)
+add_dependencies(pil_compare qc_cross_firmware)
 
 # Tolerances: position 1e-3 m, attitude 1e-3 rad over 3 s (measured difference: docs/firmware.md).
 add_test(NAME pil_qemu_vs_sil
