@@ -310,6 +310,7 @@ class Machine:
             words.extend(struct.pack("<f", float(x)) for x in v)
         assert len(words) == INPUT_WORDS
         self.uc.mem_write(self.in_addr, b"".join(words))
+        self.call("bench_load")  # state/reference into the step entries' inputs (not measured)
 
     def call(self, fn, arg=0):
         uc = self.uc

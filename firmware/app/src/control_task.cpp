@@ -17,7 +17,8 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
       cfg_(cfg),
       ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)),
       dt_(T(1) / T(cfg.inner_rate_hz)),
-      period_s_(1.0 / double(cfg.inner_rate_hz)) {}
+      period_s_(1.0 / double(cfg.inner_rate_hz)),
+      phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))) {}
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
 // estimate (attitude by the Euler rates, position by the velocity) for a bounded time.
@@ -106,7 +107,9 @@ template <class T> void ControlTask<T>::tick() {
     ref_.yaw = descend_yaw_;
     ctrl_.command_level(descend_u4_);
   } else {
-    ref_ = trajectory_at(ctrl_.params().trajectory, time_s());
+    // t in T: float keeps whole ticks exactly to 2^24 ticks, then rounds t by 6e-8 relative.
+    ref_ = trajectory_at_phase(ctrl_.params().trajectory, phase_at<T>(phase_clock_, stats_.ticks),
+                               T(stats_.ticks) * dt_);
     ref_.pos += offset_;
     if (stats_.ticks % cfg_.outer_divider == 0) ctrl_.outer_step(x_, ref_);
   }
@@ -130,7 +133,7 @@ template <class T> void ControlTask<T>::tick() {
 template <class T> void ControlTask<T>::publish(const InnerOutput<T>& in, std::uint32_t cycles) {
   const OuterOutput<T>& out = ctrl_.state().outer;
   rec_.tick = stats_.ticks;
-  rec_.t_s = float(time_s());
+  rec_.t_s = float(T(stats_.ticks) * dt_);
   put(rec_.euler, x_.euler);
   put(rec_.euler_rate, x_.euler_rate);
   put(rec_.pos, x_.pos);

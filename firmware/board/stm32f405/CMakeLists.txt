@@ -58,7 +58,7 @@ foreach(variant IN ITEMS fast naive)
   target_compile_definitions(${bench_target} PRIVATE QC_FAST_MATH=${bench_fast} EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE)
   target_compile_options(${bench_target} PRIVATE -g)
   # --gc-sections would drop the entry points main() does not call: keep them all.
-  foreach(sym bench_init bench_reset bench_step bench_outer bench_inner bench_tick bench_arm bench_blk_ndo
+  foreach(sym bench_init bench_reset bench_load bench_step bench_outer bench_inner bench_tick bench_arm bench_blk_ndo
           bench_blk_att_law bench_blk_pos_law bench_blk_eq39 bench_blk_mixer bench_blk_filter g_bench_in g_bench_out)
     target_link_options(${bench_target} PRIVATE -Wl,--undefined=${sym})
   endforeach()

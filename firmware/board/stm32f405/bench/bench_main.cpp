@@ -8,7 +8,9 @@
 //   bench_init(arg)        arg & 0xFF: 0 flight_params (1 kHz inner / 250 Hz outer)
 //                                      1 paper_params  (16 kHz inner / 1 kHz outer)
 //                          arg >> 8:   Params::controller (0 NFTSMC, 1 IBS-SMC, 2 SMC, 3 SMC+NDO)
-//   bench_step()           Controller<float>::outer_step + inner_step on g_bench_in.x / .ref
+//   bench_load()           copies g_bench_in's state and reference into g_x / g_ref (called by
+//                          the tool after each input write, outside the measurement)
+//   bench_step()           Controller<float>::outer_step + inner_step on g_x / g_ref
 //   bench_outer(), bench_inner()   the two halves separately
 //   bench_tick()           ControlTask<float>::tick() with a stub HAL fed from g_bench_in
 //   bench_arm()            ControlTask<float>::arm()
@@ -70,6 +72,9 @@ alignas(Ctrl) __attribute__((section(".ccmram"))) unsigned char g_ctrl_mem[sizeo
 alignas(Task) __attribute__((section(".ccmram"))) unsigned char g_task_mem[sizeof(Task)];
 alignas(BenchHal) __attribute__((section(".ccmram"))) unsigned char g_hal_mem[sizeof(BenchHal)];
 alignas(Blocks) __attribute__((section(".ccmram"))) unsigned char g_blocks_mem[sizeof(Blocks)];
+// The step entries' inputs, loaded by bench_load (the control task keeps its State the same way).
+__attribute__((section(".ccmram"))) State<float> g_x;
+__attribute__((section(".ccmram"))) Reference<float> g_ref;
 
 Params<float>* g_params = nullptr;
 Ctrl* g_ctrl = nullptr;
@@ -177,26 +182,25 @@ __attribute__((noinline, used)) void bench_init(std::uint32_t arg) {
 
 __attribute__((noinline, used)) void bench_reset() { g_ctrl->reset(); }
 
+__attribute__((noinline, used)) void bench_load() {
+  g_x = input_state();
+  g_ref = input_ref();
+}
+
 __attribute__((noinline, used)) void bench_outer() {
-  const State<float> x = input_state();
-  const Reference<float> r = input_ref();
-  g_ctrl->outer_step(x, r);
+  g_ctrl->outer_step(g_x, g_ref);
   sink(0, g_ctrl->state().outer.thrust.u4);
 }
 
 __attribute__((noinline, used)) void bench_inner() {
-  const State<float> x = input_state();
-  const Reference<float> r = input_ref();
-  const InnerOutput<float>& o = g_ctrl->inner_step(x, r);
+  const InnerOutput<float>& o = g_ctrl->inner_step(g_x, g_ref);
   for (int i = 0; i < 4; ++i) sink(i, o.mixer.rotor_speed(i));
 }
 
 // The full control step: both loops, as a tick that runs the outer loop does.
 __attribute__((noinline, used)) void bench_step() {
-  const State<float> x = input_state();
-  const Reference<float> r = input_ref();
-  g_ctrl->outer_step(x, r);
-  const InnerOutput<float>& o = g_ctrl->inner_step(x, r);
+  g_ctrl->outer_step(g_x, g_ref);
+  const InnerOutput<float>& o = g_ctrl->inner_step(g_x, g_ref);
   for (int i = 0; i < 4; ++i) sink(i, o.mixer.rotor_speed(i));
 }
 

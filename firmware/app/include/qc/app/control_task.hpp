@@ -56,7 +56,7 @@ template <class T> class ControlTask {
   const State<T>& estimate() const { return x_; }
   const Reference<T>& reference() const { return ref_; }
   const Controller<T>& controller() const { return ctrl_; }
-  double time_s() const { return double(stats_.ticks) * period_s_; }
+  double time_s() const { return double(stats_.ticks) * period_s_; }  // host/log use, not per tick
 
  private:
   void update_estimate();
@@ -69,19 +69,20 @@ template <class T> class ControlTask {
   EstimatorParams<T> est_{};
   T dt_;
   double period_s_;
+  PhaseClock phase_clock_{};  // the trajectory phase from the tick count (no double per tick)
   State<T> x_{};
   Reference<T> ref_{};
   FailsafeState fs_{};
   T descend_yaw_ = T(0), descend_u4_ = T(0);
-  Vec3<T> offset_ = Vec3<T>::Zero();
+  Vec3<T> offset_ = zero3<T>();
   std::uint32_t frozen_count_ = 0, loc_count_ = 0;
   float last_gyro_[3] = {0, 0, 0};
   bool have_last_gyro_ = false;
   TaskStats stats_{};
   std::uint32_t imu_age_ = 0, pose_age_ = 0;
   bool have_imu_ = false, have_pose_ = false;
-  Vec3<T> gyro_ = Vec3<T>::Zero();
-  Vec3<T> accel_ = Vec3<T>::Zero();
+  Vec3<T> gyro_ = zero3<T>();
+  Vec3<T> accel_ = zero3<T>();
   AttitudeFilterParams<T> att_filter_{};
   hal::ActuatorCommand cmd_{};
   hal::TelemetryRecord rec_{};

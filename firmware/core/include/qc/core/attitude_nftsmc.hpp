@@ -21,49 +21,106 @@ template <class T> struct AttitudeNftsmcParams {
   T output_limit = T(1e4);  // |U1..U3| bound [rad/s^2]
 };
 
+// The parameters in the form the per-tick code uses (computed once at configuration): no
+// division and one log2/exp2 pair per |edot| power in the tick.
+template <class T> struct AttitudeNftsmcCoeffs {
+  Vec3<T> lambda, rho;
+  Vec3<T> inv_lambda_gamma;  // 1/(lambda gamma)
+  T gamma_minus_1;
+  T floor_pow;               // edot_floor^(gamma-1): the guard on the shared power
+  ReachingLawCoeffs<T> reach;
+  T s_limit, output_limit;
+};
+
+template <class T> AttitudeNftsmcCoeffs<T> attitude_nftsmc_coeffs(const AttitudeNftsmcParams<T>& p) {
+  AttitudeNftsmcCoeffs<T> c;
+  c.lambda = p.lambda;
+  c.rho = p.rho;
+  for (int i = 0; i < 3; ++i) c.inv_lambda_gamma(i) = T(1) / (p.lambda(i) * p.gamma);
+  c.gamma_minus_1 = clamp(p.gamma - T(1), T(0), T(0.99));  // 1 <= gamma < 2: see attitude_edot_power
+  c.floor_pow = p.edot_floor > T(0) ? std::pow(p.edot_floor, c.gamma_minus_1) : T(0);
+  c.reach = reaching_law_coeffs(p.reach);
+  c.s_limit = clamp(p.s_limit, T(0), T(1e18));  // reaching_law_fraction takes |s| <= 2^60
+  c.output_limit = p.output_limit;
+  return c;
+}
+
 template <class T> struct AttitudeLawOutput {
-  Vec3<T> u = Vec3<T>::Zero();  // U1..U3 [rad/s^2]
-  Vec3<T> s = Vec3<T>::Zero();  // sliding variables
-  Vec3<T> e = Vec3<T>::Zero();
-  Vec3<T> edot = Vec3<T>::Zero();
+  Vec3<T> u = zero3<T>();  // U1..U3 [rad/s^2]
+  Vec3<T> s = zero3<T>();  // sliding variables
+  Vec3<T> e = zero3<T>();
+  Vec3<T> edot = zero3<T>();
   bool limited = false;  // output_limit clipped a channel
 };
 
-// Eq.(11): s = e + lambda |edot|^gamma sgn(edot).
-template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
-  return e + lambda * sig(edot, gamma);
+// |edot|^(gamma-1): the one power Eq.(11) and Eq.(13) share
+// (|edot|^gamma sgn(edot) = edot |edot|^(gamma-1), |edot|^(1-gamma) = 1/|edot|^(gamma-1)).
+// gamma - 1 in [0, 0.99] and log2_abs in [-60, 128] keep the exp2 argument in range.
+template <class T> T attitude_edot_power(T edot, T gamma_minus_1) {
+  return m::exp2_in_range(gamma_minus_1 * log2_abs(edot));
 }
 
-// Eq.(13)-(15), one channel:
+// Eq.(11): s = e + lambda |edot|^gamma sgn(edot), given edot_pow = |edot|^(gamma-1).
+template <class T> T attitude_sliding_surface_from_power(T e, T edot, T lambda, T edot_pow) {
+  return e + lambda * edot * edot_pow;
+}
+
+template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
+  return attitude_sliding_surface_from_power(e, edot, lambda,
+                                             attitude_edot_power(edot, clamp(gamma - T(1), T(0), T(0.99))));
+}
+
+// Eq.(13)-(15), channel i:
 //   U = [R(s) - edot] |edot|^(1-gamma) / (lambda gamma) - f(X2) + xi_ddot_d - rho s - d_hat
-// with |edot| floored at edot_floor inside |edot|^(1-gamma) (the only singular factor).
+// with |edot| floored at edot_floor inside |edot|^(1-gamma) (the only singular factor), i.e.
+// |edot|^(1-gamma) -> 1/max(edot_pow, edot_floor^(gamma-1)). R = num/den (Eq.(12)) and the
+// gain share one division.
+template <class T>
+T attitude_control_channel(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow, T drift,
+                           T ref_acc, T d_hat) {
+  const T s_b = clamp(s, -c.s_limit, c.s_limit);
+  const Fraction<T> r = reaching_law_fraction(c.reach, s_b);
+  const T gain_den = r.den * std::max(edot_pow, c.floor_pow);
+  const T u = (r.num - edot * r.den) * c.inv_lambda_gamma(i) / gain_den - drift + ref_acc - c.rho(i) * s_b - d_hat;
+  return finite_clamp(u, c.output_limit);
+}
+
+// The same channel from the parameters (one lambda, rho): the form the unit tests check.
 template <class T>
 T attitude_control_channel(const AttitudeNftsmcParams<T>& p, T lambda, T rho, T s, T edot, T drift,
                            T ref_acc, T d_hat) {
-  const T s_b = clamp(s, -p.s_limit, p.s_limit);
-  const T base = std::max(std::fabs(edot), p.edot_floor);
-  const T gain = m::pow(base, T(1) - p.gamma) / (lambda * p.gamma);
-  const T u = (reaching_law(p.reach, s_b) - edot) * gain - drift + ref_acc - rho * s_b - d_hat;
-  return finite_clamp(u, p.output_limit);
+  AttitudeNftsmcParams<T> one = p;
+  one.lambda(0) = lambda;
+  one.rho(0) = rho;
+  const AttitudeNftsmcCoeffs<T> c = attitude_nftsmc_coeffs(one);
+  return attitude_control_channel(c, 0, s, edot, attitude_edot_power(edot, c.gamma_minus_1), drift, ref_acc,
+                                  d_hat);
 }
 
 // All three channels. e = xi - xi_d with the yaw error wrapped to [-pi, pi).
 template <class T>
-AttitudeLawOutput<T> attitude_nftsmc(const AttitudeNftsmcParams<T>& p, const Vec3<T>& angle,
+AttitudeLawOutput<T> attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle,
                                      const Vec3<T>& rate, const AttitudeReference<T>& ref,
                                      const Vec3<T>& drift, const Vec3<T>& d_hat) {
   AttitudeLawOutput<T> out;
   for (int i = 0; i < 3; ++i) {
     const T e = attitude_angle_error<T>(angle, ref.angle, i);
     const T edot = rate(i) - ref.rate(i);
+    const T edot_pow = attitude_edot_power(edot, c.gamma_minus_1);
     out.e(i) = e;
     out.edot(i) = edot;
-    out.s(i) = attitude_sliding_surface(e, edot, p.lambda(i), p.gamma);
-    out.u(i) = attitude_control_channel(p, p.lambda(i), p.rho(i), out.s(i), edot, drift(i),
-                                        ref.acc(i), d_hat(i));
-    out.limited = out.limited || !(std::fabs(out.u(i)) < p.output_limit);
+    out.s(i) = attitude_sliding_surface_from_power(e, edot, c.lambda(i), edot_pow);
+    out.u(i) = attitude_control_channel(c, i, out.s(i), edot, edot_pow, drift(i), ref.acc(i), d_hat(i));
+    out.limited = out.limited || !(std::fabs(out.u(i)) < c.output_limit);
   }
   return out;
+}
+
+template <class T>
+AttitudeLawOutput<T> attitude_nftsmc(const AttitudeNftsmcParams<T>& p, const Vec3<T>& angle,
+                                     const Vec3<T>& rate, const AttitudeReference<T>& ref,
+                                     const Vec3<T>& drift, const Vec3<T>& d_hat) {
+  return attitude_nftsmc(attitude_nftsmc_coeffs(p), angle, rate, ref, drift, d_hat);
 }
 
 }  // namespace qc

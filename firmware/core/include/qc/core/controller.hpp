@@ -15,25 +15,25 @@ namespace qc {
 template <class T> struct OuterOutput {
   PositionLawOutput<T> law{};
   ThrustCommand<T> thrust{};
-  Vec3<T> d_hat = Vec3<T>::Zero();  // d4..d6 estimates
+  Vec3<T> d_hat = zero3<T>();  // d4..d6 estimates
 };
 
 template <class T> struct InnerOutput {
   AttitudeReference<T> ref{};
   AttitudeLawOutput<T> law{};
-  Vec3<T> d_hat = Vec3<T>::Zero();     // d1..d3 estimates
-  Vec4<T> u_cmd = Vec4<T>::Zero();     // U1..U4 commanded
-  Vec4<T> u_applied = Vec4<T>::Zero(); // what the NDOs take as applied (see NdoInput)
+  Vec3<T> d_hat = zero3<T>();     // d1..d3 estimates
+  Vec4<T> u_cmd = zero4<T>();     // U1..U4 commanded
+  Vec4<T> u_applied = zero4<T>(); // what the NDOs take as applied (see NdoInput)
   MixerOutput<T> mixer{};
 };
 
 template <class T> struct ControllerState {
   NdoState<T> ndo_attitude{}, ndo_position{};
   CommandFilterState<T> filter_phi{}, filter_theta{};
-  Vec4<T> motor_model = Vec4<T>::Zero();  // modelled rotor speeds (NdoInput::Achieved)
+  Vec4<T> motor_model = zero4<T>();  // modelled rotor speeds (NdoInput::Achieved)
   bool motor_model_started = false;
-  Vec3<T> u_att_applied = Vec3<T>::Zero();  // attitude U applied over the period just ended
-  Vec3<T> v_sum = Vec3<T>::Zero();          // sum of applied [Ux Uy Uz] since the last outer step
+  Vec3<T> u_att_applied = zero3<T>();  // attitude U applied over the period just ended
+  Vec3<T> v_sum = zero3<T>();          // sum of applied [Ux Uy Uz] since the last outer step
   std::uint32_t v_count = 0;
   IbsSmcState<T> ibs_attitude{}, ibs_position{};  // IBS-SMC integrators (ControllerKind::IbsSmc)
   OuterOutput<T> outer{};
@@ -51,6 +51,9 @@ template <class T> class Controller {
         ndo_att_(ndo_discretise(params.ndo_attitude, T(1) / inner_rate_hz)),
         ndo_pos_(ndo_discretise(params.ndo_position, T(1) / outer_rate_hz)),
         filter_(command_filter_discretise(params.command_filter, T(1) / inner_rate_hz)),
+        attitude_(attitude_nftsmc_coeffs(params.attitude)),
+        position_(position_nftsmc_coeffs(params.position)),
+        thrust_(thrust_extraction_coeffs(params.thrust)),
         motor_alpha_(params.airframe.motor_time_constant > T(0)
                          ? T(1) - std::exp(-T(1) / (inner_rate_hz * params.airframe.motor_time_constant))
                          : T(1)) {
@@ -67,17 +70,21 @@ template <class T> class Controller {
   // Position NDO (Eq.(3), j = 4..6), position law (NFTSMC: Eq.(28), (35), (36); or a baseline)
   // and Eq.(39).
   void outer_step(const State<T>& x, const Reference<T>& ref) {
-    const Vec3<T> v_applied = st_.v_count > 0 ? Vec3<T>(st_.v_sum / T(st_.v_count))
-                                              : Vec3<T>(thrust_direction(x.euler) * st_.outer.thrust.u4);
-    st_.v_sum.setZero();
+    // The applied thrust vector averaged over the period just ended. Without an inner step since
+    // the last outer step there is none: a started NDO then takes the current command's vector;
+    // a first NDO call ignores it (ndo_update starts at d_hat = 0).
+    Vec3<T> v_applied = zero3<T>();
+    if (st_.v_count > 0) v_applied = st_.v_sum / T(st_.v_count);
+    else if (st_.ndo_position.started) v_applied = thrust_direction(x.euler) * st_.outer.thrust.u4;
+    st_.v_sum = zero3<T>();
     st_.v_count = 0;
     OuterOutput<T>& o = st_.outer;
     const Vec3<T> drift = position_drift(model_, x.vel);
     o.d_hat = ndo_update(ndo_pos_, st_.ndo_position, x.vel, drift, v_applied);
-    const Vec3<T> no_d_hat = Vec3<T>::Zero();
+    const Vec3<T> no_d_hat = zero3<T>();
     switch (p_.controller) {
       case ControllerKind::Nftsmc:
-        o.law = position_nftsmc(p_.position, x.pos, x.vel, ref, drift, o.d_hat);
+        o.law = position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat);
         break;
       case ControllerKind::IbsSmc:
         o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, no_d_hat);
@@ -89,7 +96,7 @@ template <class T> class Controller {
         o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
         break;
     }
-    o.thrust = thrust_vector_to_attitude(p_.thrust, o.law.u, x.euler(2));
+    o.thrust = thrust_vector_to_attitude(thrust_, o.law.u, x.euler(2));
     if (p_.controller == ControllerKind::IbsSmc) {
       // Anti-windup: x, y freeze on the tilt cone, z on the U_z floor, each on its output limit.
       const Vec3<T>& lim = p_.ibs_position.output_limit;
@@ -113,10 +120,10 @@ template <class T> class Controller {
 
     const Vec3<T> drift = attitude_drift(model_, x.euler_rate);
     o.d_hat = ndo_update(ndo_att_, st_.ndo_attitude, x.euler_rate, drift, st_.u_att_applied);
-    const Vec3<T> no_d_hat = Vec3<T>::Zero();
+    const Vec3<T> no_d_hat = zero3<T>();
     switch (p_.controller) {
       case ControllerKind::Nftsmc:
-        o.law = attitude_nftsmc(p_.attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+        o.law = attitude_nftsmc(attitude_, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
         break;
       case ControllerKind::IbsSmc:
         o.law = attitude_ibs_smc(p_.ibs_attitude, st_.ibs_attitude, x.euler, x.euler_rate, o.ref, drift,
@@ -187,6 +194,9 @@ template <class T> class Controller {
   T inner_dt_, outer_dt_;
   NdoCoeffs<T> ndo_att_, ndo_pos_;
   CommandFilterCoeffs<T> filter_;
+  AttitudeNftsmcCoeffs<T> attitude_;
+  PositionNftsmcCoeffs<T> position_;
+  ThrustExtractionCoeffs<T> thrust_;
   T motor_alpha_;
   ControllerState<T> st_;
 };

@@ -22,7 +22,7 @@ template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<
   T sf, cf, st, ct;
   m::sincos(wrap_pi(euler(0)), sf, cf);
   m::sincos(wrap_pi(euler(1)), st, ct);
-  ct = ct >= T(0) ? std::fmax(ct, cos_theta_min) : std::fmin(ct, -cos_theta_min);
+  ct = ct >= T(0) ? (ct > cos_theta_min ? ct : cos_theta_min) : (ct < -cos_theta_min ? ct : -cos_theta_min);
   const T tt = st / ct;
   return Vec3<T>(pqr(0) + sf * tt * pqr(1) + cf * tt * pqr(2), cf * pqr(1) - sf * pqr(2),
                  (sf * pqr(1) + cf * pqr(2)) / ct);

@@ -64,10 +64,10 @@ template <class T> IbsSmcGains<T> ibs_smc_gains_for_bandwidth(T w, T eta, T phi,
 
 // Integrator state of one loop (three channels).
 template <class T> struct IbsSmcState {
-  Vec3<T> chi = Vec3<T>::Zero();
+  Vec3<T> chi = zero3<T>();
 };
 
-template <class T> void ibs_reset(IbsSmcState<T>& st) { st.chi.setZero(); }
+template <class T> void ibs_reset(IbsSmcState<T>& st) { st.chi = zero3<T>(); }
 
 // One channel of the IBS-SMC law (see the file comment): e1 = x1d - x1, ref_rate = x1d_dot,
 // x2 the measured rate. Writes s = e2 to *s_out if given. Finite result within +-limit.

@@ -17,6 +17,9 @@ namespace qc {
 namespace m {
 template <class T> inline T pow(T x, T r) { return std::pow(x, r); }
 template <class T> inline T exp(T x) { return std::exp(x); }
+template <class T> inline T log2(T x) { return std::log2(x); }
+template <class T> inline T exp2(T y) { return std::exp2(y); }
+template <class T> inline T exp2_in_range(T y) { return std::exp2(y); }  // y in [-126, 127]
 template <class T> inline T asin(T x) { return std::asin(x); }
 template <class T> inline T atan2(T y, T x) { return std::atan2(y, x); }
 template <class T> inline void sincos(T a, T& s, T& c) {
@@ -26,6 +29,9 @@ template <class T> inline void sincos(T a, T& s, T& c) {
 #if QC_FAST_MATH
 inline float pow(float x, float r) { return fast::fast_pow(x, r); }
 inline float exp(float x) { return fast::fast_exp(x); }
+inline float log2(float x) { return fast::fast_log2(x); }
+inline float exp2(float y) { return fast::fast_exp2(y); }
+inline float exp2_in_range(float y) { return fast::fast_exp2_in_range(y); }
 inline float asin(float x) { return fast::fast_asin(x); }
 inline float atan2(float y, float x) { return fast::fast_atan2(y, x); }
 inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
@@ -42,11 +48,58 @@ template <class T> inline T sig(T x, T r) { return sgn(x) * m::pow(std::fabs(x),
 
 template <class T> inline T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
-// Remark 3: sat(s) = sgn(s) for |s| >= width, s/width inside. width <= 0 gives sgn(s).
-template <class T> inline T sat(T s, T width) {
-  if (!(width > T(0))) return sgn(s);
-  return clamp(s / width, T(-1), T(1));
+// log2 |x| with |x| floored at 2^-60 (0 and NaN too), for both scalars: finite, in [-60, 128].
+// So exp2_in_range(r log2_abs(x)) is |x|^r for |x| >= 2^-60 whenever 0 <= r < 127/128 (or
+// |x| is bounded), and about 0 below, where |x|^r < 2^(-60 r) is negligible beside the terms
+// the laws add it to.
+template <class T> constexpr T kLog2AbsFloor = T(8.67361737988403547e-19);  // 2^-60
+
+template <class T> inline T log2_abs(T x) {
+  const T a = std::fabs(x);
+  return m::log2(a >= kLog2AbsFloor<T> ? a : kLog2AbsFloor<T>);
 }
+
+// |x|^r for an exponent fixed at configuration. An integer r in [0, 8] is evaluated by
+// repeated multiplication (exact, and no transcendental call: the paper's p = 5, q = 3), any
+// other r as exp2(r log2|x|). The laws share one AbsPower between a surface and its control.
+template <class T> struct AbsPower {
+  T r = T(1);
+  int whole = 1;  // r as an integer in [0, 8], or -1
+};
+
+template <class T> AbsPower<T> abs_power(T r) {
+  AbsPower<T> p;
+  p.r = r;
+  const bool integer = r >= T(0) && r <= T(8) && T(int(r)) == r;
+  p.whole = integer ? int(r) : -1;
+  return p;
+}
+
+template <class T> inline T eval(const AbsPower<T>& p, T x) {
+  const T a = std::fabs(x);
+  const T a2 = a * a, a4 = a2 * a2;
+  switch (p.whole) {
+    case 0: return T(1);
+    case 1: return a;
+    case 2: return a2;
+    case 3: return a2 * a;
+    case 4: return a4;
+    case 5: return a4 * a;
+    case 6: return a4 * a2;
+    case 7: return a4 * a2 * a;
+    case 8: return a4 * a4;
+    default: return m::exp2(p.r * log2_abs(a));  // clamped: any r
+  }
+}
+
+// Remark 3: sat(s) = sgn(s) for |s| >= width, s/width inside. width <= 0 gives sgn(s).
+// Written on 1/width (precomputed by the callers that run every tick): 0 gives sgn(s).
+template <class T> inline T sat_inv(T s, T inv_width) {
+  if (!(inv_width > T(0))) return sgn(s);
+  return clamp(s * inv_width, T(-1), T(1));
+}
+template <class T> inline T inverse_or_zero(T width) { return width > T(0) ? T(1) / width : T(0); }
+template <class T> inline T sat(T s, T width) { return sat_inv(s, inverse_or_zero(width)); }
 
 // Wrap an angle to [-pi, pi) in bounded time (one floor; no fmod loop). Non-finite -> 0.
 template <class T> inline T wrap_pi(T a) {
@@ -61,6 +114,21 @@ template <class T> inline T wrap_pi(T a) {
   if (w < -kPi<T>) w = -kPi<T>;
   return w;
 }
+
+#if QC_FAST_MATH
+// float: k = round(a / 2pi) by the magic-number addition, w = a - k 2pi with a two-constant
+// split of 2pi (no int64 conversion, which is a libgcc call on the M4). |a| > 1e6 rad, where a
+// float holds less than 0.07 rad of the angle, and non-finite a give 0.
+template <> inline float wrap_pi<float>(float a) {
+  if (a >= -kPi<float> && a < kPi<float>) return a;
+  if (!(std::fabs(a) <= 1e6f)) return 0.0f;
+  const float k = (a * 0.159154943f + 12582912.0f) - 12582912.0f;
+  float w = (a - k * 6.28318548f) + k * 1.74845553e-7f;
+  if (w >= kPi<float>) w -= 6.28318548f;  // rounding at the edges
+  if (w < -kPi<float>) w = -kPi<float>;
+  return w;
+}
+#endif
 
 // Attitude error of channel i (0 roll, 1 pitch, 2 yaw): angle - reference, yaw wrapped to [-pi, pi).
 template <class T, class V> inline T attitude_angle_error(const V& angle, const V& ref, int i) {

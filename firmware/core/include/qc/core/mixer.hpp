@@ -10,6 +10,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "qc/core/math.hpp"
 #include "qc/core/model.hpp"
@@ -28,17 +29,24 @@ struct MixerSaturation {
 template <class T> struct MixerCoeffs {
   T roll, pitch, yaw, thrust;  // U per unit n: l kappa/Ix, l kappa/Iy, tau/Iz, kappa/m
   T n_min, n_max;              // rotor_min^2, rotor_max^2
+  // The exact inverse's factors: 1/(2 roll), 1/(2 pitch), 1/(4 yaw), 1/(4 thrust).
+  T inv_2roll, inv_2pitch, inv_4yaw, inv_4thrust;
 };
 
 template <class T> struct MixerOutput {
-  Vec4<T> rotor_speed = Vec4<T>::Zero();  // W1..W4 [rad/s]
-  Vec4<T> u_achieved = Vec4<T>::Zero();   // U1..U4 the rotors produce
+  Vec4<T> rotor_speed = zero4<T>();  // W1..W4 [rad/s]
+  Vec4<T> u_achieved = zero4<T>();   // U1..U4 the rotors produce
   MixerSaturation saturation;
 };
 
 template <class T> MixerCoeffs<T> mixer_coefficients(const Airframe<T>& af) {
-  return {af.arm * af.kappa / af.Ix, af.arm * af.kappa / af.Iy, af.tau / af.Iz, af.kappa / af.mass,
-          af.rotor_min * af.rotor_min, af.rotor_max * af.rotor_max};
+  MixerCoeffs<T> c{af.arm * af.kappa / af.Ix, af.arm * af.kappa / af.Iy, af.tau / af.Iz, af.kappa / af.mass,
+                   af.rotor_min * af.rotor_min, af.rotor_max * af.rotor_max, T(0), T(0), T(0), T(0)};
+  c.inv_2roll = T(1) / (T(2) * c.roll);
+  c.inv_2pitch = T(1) / (T(2) * c.pitch);
+  c.inv_4yaw = T(1) / (T(4) * c.yaw);
+  c.inv_4thrust = T(1) / (T(4) * c.thrust);
+  return c;
 }
 
 // Forward map n = W^2 -> U (the corrected U definitions).
@@ -53,10 +61,10 @@ template <class T> MixerOutput<T> mix(const MixerCoeffs<T>& c, const Vec4<T>& u_
   for (int i = 0; i < 4; ++i) u(i) = std::isfinite(u_cmd(i)) ? u_cmd(i) : T(0);
   const T span = c.n_max - c.n_min;
   // Exact inverse, split by axis.
-  const T r = u(0) / (T(2) * c.roll), pq = u(1) / (T(2) * c.pitch), y = u(2) / (T(4) * c.yaw);
+  const T r = u(0) * c.inv_2roll, pq = u(1) * c.inv_2pitch, y = u(2) * c.inv_4yaw;
   Vec4<T> rp(-pq, -r, pq, r);
   const Vec4<T> yaw_dir(-1, 1, -1, 1);
-  T collective = u(3) / (T(4) * c.thrust);
+  T collective = u(3) * c.inv_4thrust;
 
   // 1. roll/pitch
   T rp_spread = rp.maxCoeff() - rp.minCoeff();
@@ -67,13 +75,14 @@ template <class T> MixerOutput<T> mix(const MixerCoeffs<T>& c, const Vec4<T>& u_
     yaw_scale = T(0);
   } else if (y != T(0)) {
     // 2. yaw: largest a in [0,1] with spread(rp + a y dir) <= span. Only pairs where yaw pushes
-    // apart (i in the direction of y, j against it) constrain a.
+    // apart (i in the direction of y, j against it) constrain a: a <= (span - (rp_i - rp_j))/(2|y|).
+    // The smallest room over those pairs, then one division.
+    T room = std::numeric_limits<T>::infinity();  // y != 0: two pairs always constrain
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j)
-        if (yaw_dir(i) * y > T(0) && yaw_dir(j) * y < T(0)) {
-          const T room = (span - (rp(i) - rp(j))) / (T(2) * std::fabs(y));
-          yaw_scale = std::min(yaw_scale, std::max(room, T(0)));
-        }
+        if (yaw_dir(i) * y > T(0) && yaw_dir(j) * y < T(0)) room = std::min(room, span - (rp(i) - rp(j)));
+    room = std::max(room, T(0));
+    if (room < T(2) * std::fabs(y)) yaw_scale = room / (T(2) * std::fabs(y));
     if (yaw_scale < T(1)) out.saturation.yaw = true;
   }
   const Vec4<T> diff = rp + yaw_scale * y * yaw_dir;

@@ -23,22 +23,26 @@ template <class T> struct NdoParams {
 template <class T> struct NdoCoeffs {
   Vec3<T> gain;
   Vec3<T> decay;  // exp(-L h)
+  Vec3<T> gain_of_innovation;  // 1 - exp(-L h)
   T rate;         // 1/h
   T estimate_limit;
 };
 
 template <class T> struct NdoState {
-  Vec3<T> d_hat = Vec3<T>::Zero();
-  Vec3<T> z = Vec3<T>::Zero();  // Eq.(3)'s observer state, d_hat - L X2
-  Vec3<T> x2_prev = Vec3<T>::Zero();  // X2 and f(X2) at the start of the period just ended
-  Vec3<T> f_prev = Vec3<T>::Zero();
+  Vec3<T> d_hat = zero3<T>();
+  Vec3<T> z = zero3<T>();  // Eq.(3)'s observer state, d_hat - L X2
+  Vec3<T> x2_prev = zero3<T>();  // X2 and f(X2) at the start of the period just ended
+  Vec3<T> f_prev = zero3<T>();
   bool started = false;
 };
 
 template <class T> NdoCoeffs<T> ndo_discretise(const NdoParams<T>& p, T period_s) {
   NdoCoeffs<T> c;
   c.gain = p.gain;
-  for (int i = 0; i < 3; ++i) c.decay(i) = std::exp(-p.gain(i) * period_s);
+  for (int i = 0; i < 3; ++i) {
+    c.decay(i) = std::exp(-p.gain(i) * period_s);
+    c.gain_of_innovation(i) = T(1) - c.decay(i);
+  }
   c.rate = T(1) / period_s;
   c.estimate_limit = p.estimate_limit;
   return c;
@@ -53,9 +57,9 @@ Vec3<T> ndo_update(const NdoCoeffs<T>& c, NdoState<T>& st, const Vec3<T>& x2, co
   if (st.started) {
     const Vec3<T> x2dot = (x2 - st.x2_prev) * c.rate;
     const Vec3<T> innovation = x2dot - T(0.5) * (st.f_prev + f) - u_applied_last;
-    st.d_hat = c.decay.cwiseProduct(st.d_hat) + (Vec3<T>::Ones() - c.decay).cwiseProduct(innovation);
+    st.d_hat = c.decay.cwiseProduct(st.d_hat) + c.gain_of_innovation.cwiseProduct(innovation);
   } else {
-    st.d_hat.setZero();
+    st.d_hat = zero3<T>();
     st.started = true;
   }
   for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_clamp(st.d_hat(i), c.estimate_limit);

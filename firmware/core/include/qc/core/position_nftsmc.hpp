@@ -29,54 +29,112 @@ template <class T> struct PositionNftsmcParams {
   Vec3<T> output_limit = Vec3<T>(T(50), T(50), T(80));  // |Ux|, |Uy|, |Uz| [m/s^2]
 };
 
-template <class T> struct PositionLawOutput {
-  Vec3<T> u = Vec3<T>::Zero();  // Ux, Uy, Uz [m/s^2]
-  Vec3<T> s = Vec3<T>::Zero();
-  Vec3<T> e = Vec3<T>::Zero();
-  Vec3<T> edot = Vec3<T>::Zero();
-  bool limited = false;  // output_limit clipped an axis
-};
-
 template <class T> T position_exponent_epsdot(const PositionNftsmcParams<T>& p) {
   return p.reading == ExponentReading::AsPrinted ? p.q : p.p / p.q;
 }
 
-// Eq.(23), (33), (34): s = eps + v1 |eps|^p sgn(eps) + v2 |epsdot|^q sgn(epsdot).
-template <class T> T position_sliding_surface(T eps, T epsdot, T v1, T v2, T g1, T g2) {
-  return eps + v1 * sig(eps, g1) + v2 * sig(epsdot, g2);
+// The parameters in the form the per-tick code uses (computed once at configuration). Both
+// exponents enter only through |eps|^(g1-1) and |epsdot|^(g2-1) (needs g2 >= 1, as both
+// readings give): p = 5 and q = 3 are evaluated by multiplication, 5/3 - 1 by one log2/exp2.
+template <class T> struct PositionNftsmcCoeffs {
+  AbsPower<T> eps_pow, epsdot_pow;  // g1 - 1, g2 - 1
+  T floor_pow;                      // epsdot_floor^(g2-1): the guard on the shared power
+  Vec3<T> v_eps, v_epsdot, tau;
+  Vec3<T> v1_g1;                    // v1 g1
+  Vec3<T> inv_v2_g2;                // 1/(v2 g2)
+  T eps_limit, epsdot_limit;
+  Vec3<T> output_limit;
+};
+
+template <class T> PositionNftsmcCoeffs<T> position_nftsmc_coeffs(const PositionNftsmcParams<T>& p) {
+  PositionNftsmcCoeffs<T> c;
+  const T g1 = p.p, g2 = position_exponent_epsdot(p);
+  c.eps_pow = abs_power(g1 - T(1));
+  c.epsdot_pow = abs_power(g2 - T(1));
+  c.floor_pow = p.epsdot_floor > T(0) ? std::pow(p.epsdot_floor, g2 - T(1)) : T(0);
+  c.v_eps = p.v_eps;
+  c.v_epsdot = p.v_epsdot;
+  c.tau = p.tau;
+  for (int i = 0; i < 3; ++i) {
+    c.v1_g1(i) = p.v_eps(i) * g1;
+    c.inv_v2_g2(i) = T(1) / (p.v_epsdot(i) * g2);
+  }
+  c.eps_limit = p.eps_limit;
+  c.epsdot_limit = p.epsdot_limit;
+  c.output_limit = p.output_limit;
+  return c;
 }
 
-// Eq.(28), (35), (36), one axis (with the errata a2 -> a7, xddot_4 -> xddot_d, eps3dot -> eps2dot):
+template <class T> struct PositionLawOutput {
+  Vec3<T> u = zero3<T>();  // Ux, Uy, Uz [m/s^2]
+  Vec3<T> s = zero3<T>();
+  Vec3<T> e = zero3<T>();
+  Vec3<T> edot = zero3<T>();
+  bool limited = false;  // output_limit clipped an axis
+};
+
+// Eq.(23), (33), (34): s = eps + v1 |eps|^p sgn(eps) + v2 |epsdot|^q sgn(epsdot), given
+// eps_pow = |eps|^(g1-1) and epsdot_pow = |epsdot|^(g2-1).
+template <class T> T position_sliding_surface_from_powers(T eps, T epsdot, T v1, T v2, T eps_pow, T epsdot_pow) {
+  return eps + v1 * eps * eps_pow + v2 * epsdot * epsdot_pow;
+}
+
+template <class T> T position_sliding_surface(T eps, T epsdot, T v1, T v2, T g1, T g2) {
+  return position_sliding_surface_from_powers(eps, epsdot, v1, v2, eval(abs_power(g1 - T(1)), eps),
+                                              eval(abs_power(g2 - T(1)), epsdot));
+}
+
+// Eq.(28), (35), (36), axis i (with the errata a2 -> a7, xddot_4 -> xddot_d, eps3dot -> eps2dot):
 //   U = (-eps - epsdot - v1 g1 |eps|^(g1-1) epsdot) |epsdot|^(1-g2) / (v2 g2)
 //       - tau s - f(X2) - d_hat + xddot_d
+// with |epsdot| floored at epsdot_floor inside |epsdot|^(1-g2):
+// |epsdot|^(1-g2) -> 1/max(epsdot_pow, epsdot_floor^(g2-1)). One division.
+template <class T>
+T position_control_axis(const PositionNftsmcCoeffs<T>& c, int i, T eps, T epsdot, T eps_pow, T epsdot_pow,
+                        T s, T drift, T ref_acc, T d_hat) {
+  const T bracket = -eps - epsdot - c.v1_g1(i) * eps_pow * epsdot;
+  const T u = bracket * c.inv_v2_g2(i) / std::max(epsdot_pow, c.floor_pow) - c.tau(i) * s - drift - d_hat + ref_acc;
+  return finite_clamp(u, c.output_limit(i));
+}
+
+// The same axis from the parameters (one v1, v2, tau, limit): the form the unit tests check.
 template <class T>
 T position_control_axis(const PositionNftsmcParams<T>& p, T v1, T v2, T tau, T eps, T epsdot, T s,
                         T drift, T ref_acc, T d_hat, T limit) {
-  const T g1 = p.p, g2 = position_exponent_epsdot(p);
-  const T base = std::max(std::fabs(epsdot), p.epsdot_floor);
-  const T gain = m::pow(base, T(1) - g2) / (v2 * g2);
-  const T bracket = -eps - epsdot - v1 * g1 * m::pow(std::fabs(eps), g1 - T(1)) * epsdot;
-  const T u = bracket * gain - tau * s - drift - d_hat + ref_acc;
-  return finite_clamp(u, limit);
+  PositionNftsmcParams<T> one = p;
+  one.v_eps(0) = v1;
+  one.v_epsdot(0) = v2;
+  one.tau(0) = tau;
+  one.output_limit(0) = limit;
+  const PositionNftsmcCoeffs<T> c = position_nftsmc_coeffs(one);
+  return position_control_axis(c, 0, eps, epsdot, eval(c.eps_pow, eps), eval(c.epsdot_pow, epsdot), s, drift,
+                               ref_acc, d_hat);
+}
+
+template <class T>
+PositionLawOutput<T> position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos,
+                                     const Vec3<T>& vel, const Reference<T>& ref,
+                                     const Vec3<T>& drift, const Vec3<T>& d_hat) {
+  PositionLawOutput<T> out;
+  for (int i = 0; i < 3; ++i) {
+    const T eps = clamp(pos(i) - ref.pos(i), -c.eps_limit, c.eps_limit);
+    const T epsdot = clamp(vel(i) - ref.vel(i), -c.epsdot_limit, c.epsdot_limit);
+    const T eps_pow = eval(c.eps_pow, eps), epsdot_pow = eval(c.epsdot_pow, epsdot);
+    out.e(i) = eps;
+    out.edot(i) = epsdot;
+    out.s(i) = position_sliding_surface_from_powers(eps, epsdot, c.v_eps(i), c.v_epsdot(i), eps_pow, epsdot_pow);
+    out.u(i) = position_control_axis(c, i, eps, epsdot, eps_pow, epsdot_pow, out.s(i), drift(i), ref.acc(i),
+                                     d_hat(i));
+    out.limited = out.limited || !(std::fabs(out.u(i)) < c.output_limit(i));
+  }
+  return out;
 }
 
 template <class T>
 PositionLawOutput<T> position_nftsmc(const PositionNftsmcParams<T>& p, const Vec3<T>& pos,
                                      const Vec3<T>& vel, const Reference<T>& ref,
                                      const Vec3<T>& drift, const Vec3<T>& d_hat) {
-  PositionLawOutput<T> out;
-  const T g1 = p.p, g2 = position_exponent_epsdot(p);
-  for (int i = 0; i < 3; ++i) {
-    const T eps = clamp(pos(i) - ref.pos(i), -p.eps_limit, p.eps_limit);
-    const T epsdot = clamp(vel(i) - ref.vel(i), -p.epsdot_limit, p.epsdot_limit);
-    out.e(i) = eps;
-    out.edot(i) = epsdot;
-    out.s(i) = position_sliding_surface(eps, epsdot, p.v_eps(i), p.v_epsdot(i), g1, g2);
-    out.u(i) = position_control_axis(p, p.v_eps(i), p.v_epsdot(i), p.tau(i), eps, epsdot, out.s(i),
-                                     drift(i), ref.acc(i), d_hat(i), p.output_limit(i));
-    out.limited = out.limited || !(std::fabs(out.u(i)) < p.output_limit(i));
-  }
-  return out;
+  return position_nftsmc(position_nftsmc_coeffs(p), pos, vel, ref, drift, d_hat);
 }
 
 }  // namespace qc

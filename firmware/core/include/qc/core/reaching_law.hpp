@@ -13,15 +13,61 @@ template <class T> struct ReachingLawParams {
   T boundary_layer = T(0);  // Remark 3: sat(s/width) replaces sgn(s); 0 keeps sgn
 };
 
-// Eq.(12): R(s) = -2k1/(1+exp(-c1 D)) |s|^alpha sgn(s) - 2k2 exp(-c2 D)/(1+exp(-c2 D)) |s|^beta sgn(s).
-// exp(-c2 D)/(1+exp(-c2 D)) is evaluated as 1/(1+exp(c2 D)): no Inf/Inf for large |s|.
-template <class T> T reaching_law(const ReachingLawParams<T>& p, T s) {
+// The parameters in the form the per-tick code uses (computed once at configuration), with
+// the ranges that keep every exp2 argument in [-126, 127] without a clamp per call:
+// alpha, beta in [0, 2] (Sec. 4.1: 1.02, 0.9), c1, c2 in [0, 80] (1.2, 1.4), |s| <= 2^60 (the
+// laws bound s far below), and D = |s| - 1 capped at delta_max, where both exp(-c D) are below
+// 2^-126 already (an exact no-op on 1 + exp(-c D) in float and double).
+template <class T> struct ReachingLawCoeffs {
+  T two_k1, two_k2, alpha, beta;
+  T c1_log2e, c2_log2e;  // c1, c2 times log2(e): exp(-c D) = exp2(-c log2(e) D)
+  T delta_max;           // 126 / max(c1, c2) log2(e)
+  T inv_width;           // 1/boundary_layer (0: sgn)
+};
+
+template <class T> ReachingLawCoeffs<T> reaching_law_coeffs(const ReachingLawParams<T>& p) {
+  const T log2e = T(1.4426950408889634);
+  ReachingLawCoeffs<T> c;
+  c.two_k1 = T(2) * p.k1;
+  c.two_k2 = T(2) * p.k2;
+  c.alpha = clamp(p.alpha, T(0), T(2));
+  c.beta = clamp(p.beta, T(0), T(2));
+  c.c1_log2e = clamp(p.c1, T(0), T(80)) * log2e;
+  c.c2_log2e = clamp(p.c2, T(0), T(80)) * log2e;
+  const T c_max = c.c1_log2e > c.c2_log2e ? c.c1_log2e : c.c2_log2e;
+  c.delta_max = c_max > T(0) ? T(126) / c_max : T(1e30);
+  c.inv_width = inverse_or_zero(p.boundary_layer);
+  return c;
+}
+
+template <class T> struct Fraction {
+  T num, den;
+};
+
+// Eq.(12): R(s) = -2k1/(1+exp(-c1 D)) |s|^alpha sgn(s) - 2k2 exp(-c2 D)/(1+exp(-c2 D)) |s|^beta sgn(s),
+// returned as num/den over the common denominator (1+exp(-c1 D))(1+exp(-c2 D)) so the caller
+// can merge this division with its own. D >= -1, so both exponentials are at most exp(c) and
+// neither term can overflow; |s|^alpha and |s|^beta share one log2|s|.
+// |s| <= 2^60 expected (the attitude law passes s clamped to s_limit <= 1e3).
+template <class T> Fraction<T> reaching_law_fraction(const ReachingLawCoeffs<T>& c, T s) {
   const T abs_s = std::fabs(s);
-  const T delta = abs_s - T(1);
-  const T sw = sat(s, p.boundary_layer);
-  const T far = T(2) * p.k1 / (T(1) + m::exp(-p.c1 * delta));
-  const T near = T(2) * p.k2 / (T(1) + m::exp(p.c2 * delta));
-  return -(far * m::pow(abs_s, p.alpha) + near * m::pow(abs_s, p.beta)) * sw;
+  const T d = abs_s - T(1);
+  const T delta = d < c.delta_max ? d : c.delta_max;  // NaN -> delta_max
+  const T l = log2_abs(abs_s);                           // [-60, 60]
+  const T a = m::exp2_in_range(c.alpha * l), b = m::exp2_in_range(c.beta * l);
+  const T e1 = m::exp2_in_range(-c.c1_log2e * delta), e2 = m::exp2_in_range(-c.c2_log2e * delta);
+  const T sw = sat_inv(s, c.inv_width);
+  return {-(c.two_k1 * a * (T(1) + e2) + c.two_k2 * e2 * b * (T(1) + e1)) * sw,
+          (T(1) + e1) * (T(1) + e2)};
+}
+
+template <class T> T reaching_law(const ReachingLawCoeffs<T>& c, T s) {
+  const Fraction<T> f = reaching_law_fraction(c, s);
+  return f.num / f.den;
+}
+
+template <class T> T reaching_law(const ReachingLawParams<T>& p, T s) {
+  return reaching_law(reaching_law_coeffs(p), s);
 }
 
 }  // namespace qc

@@ -17,50 +17,63 @@ template <class T> struct ThrustExtractionParams {
 template <class T> struct ThrustCommand {
   T u4 = T(0);
   T phi_d = T(0), theta_d = T(0);
-  Vec3<T> u_used = Vec3<T>::Zero();  // the thrust vector after floor and tilt limit
+  Vec3<T> u_used = zero3<T>();  // the thrust vector after floor and tilt limit
   bool uz_floored = false;
   bool tilt_limited = false;
 };
 
+template <class T> struct ThrustExtractionCoeffs {
+  T uz_min, tan_tilt_max, u4_max;
+};
+
+template <class T> ThrustExtractionCoeffs<T> thrust_extraction_coeffs(const ThrustExtractionParams<T>& p) {
+  return {p.uz_min, std::tan(p.tilt_max), p.u4_max};
+}
+
 // Limits first (altitude has priority: U_z is floored, then the horizontal part is scaled to
 // the tilt cone), then the exact inverse of Eq.(2)'s thrust direction:
 //   U4 = |U|, phi_d = asin((Ux s_psi - Uy c_psi)/U4), theta_d = atan((Ux c_psi + Uy s_psi)/Uz).
+// With a = Ux s_psi - Uy c_psi, b = Ux c_psi + Uy s_psi (a rotation: a^2 + b^2 + Uz^2 = U4^2),
+// phi_d = atan2(a, sqrt(b^2 + Uz^2)), the same angle without asin's division and clamp.
 template <class T>
-ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionParams<T>& p, const Vec3<T>& u,
-                                           T psi) {
+ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi) {
   ThrustCommand<T> out;
   T ux = std::isfinite(u(0)) ? u(0) : T(0);
   T uy = std::isfinite(u(1)) ? u(1) : T(0);
-  T uz = std::isfinite(u(2)) ? u(2) : p.uz_min;
-  if (uz < p.uz_min) {
-    uz = p.uz_min;
+  T uz = std::isfinite(u(2)) ? u(2) : c.uz_min;
+  if (uz < c.uz_min) {
+    uz = c.uz_min;
     out.uz_floored = true;
   }
-  const T horiz = std::sqrt(ux * ux + uy * uy);
-  T st, ct;
-  m::sincos(p.tilt_max, st, ct);
-  const T horiz_max = uz * st / ct;
-  if (horiz > horiz_max) {
-    const T k = horiz_max / horiz;
+  const T horiz2 = ux * ux + uy * uy;
+  const T horiz_max = uz * c.tan_tilt_max;
+  if (horiz2 > horiz_max * horiz_max) {
+    const T k = horiz_max / std::sqrt(horiz2);
     ux *= k;
     uy *= k;
     out.tilt_limited = true;
   }
   T u4 = std::sqrt(ux * ux + uy * uy + uz * uz);
-  if (u4 > p.u4_max) {  // scale the whole vector: direction kept
-    const T k = p.u4_max / u4;
+  if (u4 > c.u4_max) {  // scale the whole vector: direction kept
+    const T k = c.u4_max / u4;
     ux *= k;
     uy *= k;
     uz *= k;
-    u4 = p.u4_max;
+    u4 = c.u4_max;
   }
   T sp, cp;
   m::sincos(wrap_pi(psi), sp, cp);
+  const T a = ux * sp - uy * cp, b = ux * cp + uy * sp;
   out.u4 = u4;
-  out.phi_d = m::asin(clamp((ux * sp - uy * cp) / u4, T(-1), T(1)));
-  out.theta_d = m::atan2(ux * cp + uy * sp, uz);  // = atan(./uz) since uz >= uz_min > 0
+  out.phi_d = m::atan2(a, std::sqrt(b * b + uz * uz));
+  out.theta_d = m::atan2(b, uz);  // = atan(b/uz) since uz >= uz_min > 0
   out.u_used = Vec3<T>(ux, uy, uz);
   return out;
+}
+
+template <class T>
+ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionParams<T>& p, const Vec3<T>& u, T psi) {
+  return thrust_vector_to_attitude(thrust_extraction_coeffs(p), u, psi);
 }
 
 }  // namespace qc

@@ -1,6 +1,7 @@
 // Reference trajectories. The paper's (Sec. 4.2): [sin t, cos t, 3t] m with psi_d = pi/3.
 #pragma once
 #include <cmath>
+#include <cstdint>
 
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
@@ -15,28 +16,53 @@ template <class T> struct TrajectoryParams {
   T omega = T(1);        // [rad/s]
   T climb_rate = T(3);   // [m/s]
   T yaw = T(1.0471975511965976);  // psi_d = pi/3
-  Vec3<T> hover_point = Vec3<T>::Zero();
+  Vec3<T> hover_point = zero3<T>();
 };
 
-// The phase omega t is reduced in double (one floor: bounded cost, exact enough for days of
-// flight), then sin/cos run in T through m::sincos.
-template <class T> Reference<T> trajectory_at(const TrajectoryParams<T>& p, double t_s) {
+// The reference at phase = omega t wrapped to [-pi, pi) and time t_s, all in T.
+template <class T> Reference<T> trajectory_at_phase(const TrajectoryParams<T>& p, T phase, T t_s) {
   Reference<T> r;
   r.yaw = p.yaw;
   if (p.kind == TrajectoryKind::Hover) {
     r.pos = p.hover_point;
     return r;
   }
-  const double two_pi = 6.283185307179586;
-  const double wt = double(p.omega) * t_s;
-  const T phase = T(wt - two_pi * std::floor(wt * (1.0 / two_pi) + 0.5));  // in [-pi, pi]
   T s, c;
   m::sincos(phase, s, c);
   const T w = p.omega, a = p.radius;
-  r.pos = Vec3<T>(a * s, a * c, T(double(p.climb_rate) * t_s));
+  r.pos = Vec3<T>(a * s, a * c, p.climb_rate * t_s);
   r.vel = Vec3<T>(a * w * c, -a * w * s, p.climb_rate);
   r.acc = Vec3<T>(-a * w * w * s, -a * w * w * c, T(0));
   return r;
+}
+
+// At time t_s: the phase omega t is reduced in double (one floor: exact enough for days).
+template <class T> Reference<T> trajectory_at(const TrajectoryParams<T>& p, double t_s) {
+  const double two_pi = 6.283185307179586;
+  const double wt = double(p.omega) * t_s;
+  const T phase = T(wt - two_pi * std::floor(wt * (1.0 / two_pi) + 0.5));  // in [-pi, pi]
+  return trajectory_at_phase(p, phase, T(t_s));
+}
+
+// omega t mod 2 pi from an integer tick count without double arithmetic per tick (the M4 has
+// no double FPU): the phase per tick in 64-bit fixed-point turns, the product wraps modulo one
+// turn by itself. Error: 2^-64 turn per tick from rounding the step (1e-10 rad after 1e9 ticks).
+struct PhaseClock {
+  std::uint64_t turns_per_tick = 0;
+};
+
+inline PhaseClock phase_clock(double omega_rad_s, double tick_s) {
+  double f = omega_rad_s * tick_s / 6.283185307179586;
+  f -= std::floor(f);  // [0, 1): negative rates wrap to the same phase
+  if (!(f >= 0.0 && f < 1.0)) f = 0.0;
+  return PhaseClock{std::uint64_t(std::ldexp(f, 63)) << 1};
+}
+
+// The phase at `tick` in [-pi, pi): the top 32 bits of the turn count as a signed fraction.
+template <class T> T phase_at(const PhaseClock& c, std::uint64_t tick) {
+  const std::uint64_t turns = tick * c.turns_per_tick;
+  const std::int32_t top = std::int32_t(std::uint32_t(turns >> 32));
+  return T(top) * T(1.4629180792671596e-09);  // 2 pi / 2^32
 }
 
 }  // namespace qc
