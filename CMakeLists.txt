@@ -13,6 +13,10 @@ include(Sanitizers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# No fused multiply-add, on every build: Cortex-M4 TRM Table 7-1 prices VFMA at 3 cycles and
+# VMUL + VADD at 2, and unfused float code rounds the same on the host and the target.
+add_compile_options(-ffp-contract=off)
+
 add_subdirectory(firmware)
 add_subdirectory(hal)
 

@@ -22,14 +22,14 @@ set(CMAKE_SIZE         "${_qc_bin}/arm-none-eabi-size" CACHE FILEPATH "")
 set(CMAKE_NM           "${_qc_bin}/arm-none-eabi-nm" CACHE FILEPATH "")
 set(CMAKE_OBJDUMP      "${_qc_bin}/arm-none-eabi-objdump" CACHE FILEPATH "")
 
-# -ffp-contract=off: no fused multiply-add. Cortex-M4 TRM Table 7-1 prices VFMA at 3 cycles and
+#: no fused multiply-add. Cortex-M4 TRM Table 7-1 prices VFMA at 3 cycles and
 # VMUL + VADD at 2, and unfused float code rounds exactly as the host build does.
 # try_compile links a static library: no startup code or linker script needed.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
 set(_qc_cpu "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
 set(CMAKE_C_FLAGS_INIT   "${_qc_cpu} -ffunction-sections -fdata-sections -fcallgraph-info=su")
-set(CMAKE_CXX_FLAGS_INIT "${_qc_cpu} -ffunction-sections -fdata-sections -fcallgraph-info=su -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -fno-math-errno -ffp-contract=off -DEIGEN_NO_DEBUG -DNDEBUG")
+set(CMAKE_CXX_FLAGS_INIT "${_qc_cpu} -ffunction-sections -fdata-sections -fcallgraph-info=su -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -fno-math-errno -DEIGEN_NO_DEBUG -DNDEBUG")
 set(CMAKE_C_FLAGS_INIT "${CMAKE_C_FLAGS_INIT} -DNDEBUG")
 set(CMAKE_ASM_FLAGS_INIT "${_qc_cpu} -x assembler-with-cpp")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${_qc_cpu} --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections")
