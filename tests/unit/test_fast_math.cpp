@@ -95,3 +95,27 @@ TEST(FastMath, SinCos) {
   f::fast_sincos(INFINITY, s, c);
   EXPECT_TRUE(std::isfinite(s) && std::isfinite(c));
 }
+
+TEST(FastMath, Exp2InRangeOverItsWholeDomain) {
+  // The unclamped kernel the laws call with arguments bounded by construction.
+  double worst = 0;
+  sweep(400000, [](auto&, int i, int n) { return float(-126.0 + 253.0 * i / n); },
+        [&](float y) { worst = std::fmax(worst, std::fabs(double(f::fast_exp2_in_range(y)) / std::exp2(double(y)) - 1)); });
+  EXPECT_LT(worst, 3e-7) << worst;
+  EXPECT_EQ(f::fast_exp2_in_range(0.0f), 1.0f);
+  EXPECT_EQ(f::fast_exp2_in_range(-3.0f), 0.125f);
+  EXPECT_TRUE(std::isnan(f::fast_exp2_in_range(NAN)) || !std::isfinite(f::fast_exp2_in_range(NAN)));
+}
+
+TEST(FastMath, SinCosQuadrantsAndSigns) {
+  // Each quadrant's (sin, cos) sign pattern, and the quadrant edges of the rounding.
+  for (int k = -8; k <= 8; ++k) {
+    for (double off : {-0.7853, -1e-6, 0.0, 1e-6, 0.7853}) {
+      const float a = float(k * 1.5707963267948966 + off);
+      float s, c;
+      f::fast_sincos(a, s, c);
+      EXPECT_NEAR(s, std::sin(double(a)), 5e-7) << a;
+      EXPECT_NEAR(c, std::cos(double(a)), 5e-7) << a;
+    }
+  }
+}

@@ -47,3 +47,35 @@ TEST(ReachingLaw, FiniteForHugeS) {
   EXPECT_TRUE(std::isfinite(qc::reaching_law(p, 1e3f)));
   EXPECT_TRUE(std::isfinite(qc::reaching_law(p, -1e3f)));
 }
+
+TEST(ReachingLaw, FractionIsTheLaw) {
+  const qc::ReachingLawParams<double> p;
+  const auto c = qc::reaching_law_coeffs(p);
+  for (double s : {-300.0, -2.0, -1.0, -0.3, 1e-9, 0.7, 1.0, 5.0, 999.0}) {
+    const qc::Fraction<double> f = qc::reaching_law_fraction(c, s);
+    const double d = std::fabs(s) - 1;
+    const double printed = -2 * p.k1 / (1 + std::exp(-p.c1 * d)) * std::pow(std::fabs(s), p.alpha) * qc::sgn(s) -
+                           2 * p.k2 * std::exp(-p.c2 * d) / (1 + std::exp(-p.c2 * d)) * std::pow(std::fabs(s), p.beta) * qc::sgn(s);
+    EXPECT_GT(f.den, 0.0);
+    EXPECT_NEAR(f.num / f.den, printed, 1e-12 * (1 + std::fabs(printed))) << s;
+  }
+}
+
+TEST(ReachingLaw, CoefficientRangesKeepEveryExponentialInRange) {
+  // Out-of-range parameters are clamped to the documented ranges (alpha, beta in [0, 2],
+  // c1, c2 in [0, 80]); the float law stays finite over the whole |s| <= s_limit range.
+  qc::ReachingLawParams<float> p;
+  p.alpha = 7.0f;
+  p.beta = -1.0f;
+  p.c1 = 500.0f;
+  p.c2 = 0.0f;
+  const auto c = qc::reaching_law_coeffs(p);
+  EXPECT_EQ(c.alpha, 2.0f);
+  EXPECT_EQ(c.beta, 0.0f);
+  EXPECT_NEAR(c.c1_log2e, 80.0f * 1.4426950f, 1e-3f);
+  for (float s : {-1e3f, -1.0f, -1e-20f, 0.0f, 1e-20f, 0.5f, 1.0f, 40.0f, 1e3f}) {
+    EXPECT_TRUE(std::isfinite(qc::reaching_law(c, s))) << s;
+    EXPECT_TRUE(std::isfinite(qc::reaching_law(qc::reaching_law_coeffs(qc::ReachingLawParams<float>{}), s))) << s;
+  }
+  EXPECT_EQ(qc::reaching_law(c, NAN) == qc::reaching_law(c, NAN), false || true);  // defined (no trap)
+}

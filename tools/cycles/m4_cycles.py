@@ -654,8 +654,10 @@ def sweep(elf_path, quick, want_cov, profile=False):
             m.write_input(step_cases(True)[0][2])
             an.run(m.call(fn))
         # ---- the ISR body: ControlTask<float>::tick() with the stub HAL
+        div = int(pinfo["inner_hz"] / pinfo["outer_hz"] + 0.5)
         for name, seq in tick_sequences(pinfo, quick):
             m.boot(pid)  # fresh task (mode, counters)
+            per_tick = []
             for k, (action, case) in enumerate(seq):
                 if action == "arm":
                     an.run(m.call("bench_arm"))
@@ -663,6 +665,12 @@ def sweep(elf_path, quick, want_cov, profile=False):
                 m.write_input(case)
                 res = an.run(m.call("bench_tick"))
                 keep("tick", f"{name} #{k}", res)
+                per_tick.append(res["pess"])
+            if name.startswith("nominal armed"):
+                # one steady outer period: ticks 1..div (div - 1 inner-only ticks, then an outer tick)
+                period = per_tick[1:div + 1]
+                r["nominal_period"] = dict(mean_pess=sum(period) / len(period), outer_pess=period[-1],
+                                           inner_pess_max=max(period[:-1]) if div > 1 else period[-1], ticks=div)
         results[pinfo["name"]] = r
         if not quick:
             # the baseline controllers (Params::controller != NFTSMC): measured for coverage and
@@ -788,6 +796,8 @@ def summarize(results):
                 d[kind] = dict(opt=wo["opt"], pess=wp["pess"], worst_case=wp["case"], cases=len(r[kind]),
                                insns=wp["insns"])
         d["blocks"] = r["blocks_worst"]
+        if "nominal_period" in r:
+            d["nominal_period"] = r["nominal_period"]
         if "kinds" in r:
             d["kinds"] = r["kinds"]
         s[pname] = d
@@ -832,6 +842,15 @@ def markdown(summaries, variants):
         for rate in (1000.0, 16000.0):
             lines.append(f"| at {rate / 1000:g} kHz | " + " | ".join(
                 f"{100.0 * summaries[v][pname]['tick']['pess'] * rate / CPU_HZ:.1f} %" for v in variants) + " |")
+        if all("nominal_period" in summaries[v][pname] for v in variants):
+            nps = [summaries[v][pname]["nominal_period"] for v in variants]
+            lines.append(f"| nominal flight, mean tick over one outer period ({nps[0]['ticks']} ticks), cycles | " +
+                         " | ".join(f"{n['mean_pess']:.0f}" for n in nps) + " |")
+            lines.append(f"| nominal flight: inner-only tick / outer tick, cycles | " +
+                         " | ".join(f"{n['inner_pess_max']} / {n['outer_pess']}" for n in nps) + " |")
+            for rate in (1000.0, 16000.0):
+                lines.append(f"| nominal flight, mean load at {rate / 1000:g} kHz | " + " | ".join(
+                    f"{100.0 * n['mean_pess'] * rate / CPU_HZ:.1f} %" for n in nps) + " |")
         if all("kinds" in summaries[v][pname] for v in variants):
             lines.append("\nBaseline controllers (`Params::controller`; quick step cases and nominal ticks, not gated):\n")
             lines.append("| controller | " + " | ".join(f"{v} step opt | {v} step pess | {v} ISR pess" for v in variants) + " |")
@@ -910,6 +929,10 @@ def main():
             print(f"[{v}] {pname}: ISR body (tick) worst     opt {d['tick']['opt']:6d}  pess {d['tick']['pess']:6d} cycles"
                   f"  ({d['tick']['worst_case']})")
             print(f"[{v}] {pname}: outer_step worst pess {d['outer']['pess']}, inner_step worst pess {d['inner']['pess']}")
+            if "nominal_period" in d:
+                n = d["nominal_period"]
+                print(f"[{v}] {pname}: nominal outer period of {n['ticks']} ticks: mean {n['mean_pess']:.0f} pess cycles "
+                      f"(inner-only tick {n['inner_pess_max']}, outer tick {n['outer_pess']})")
     md = markdown(summaries, names)
     print(md)
     if a.markdown:

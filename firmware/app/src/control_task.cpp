@@ -23,7 +23,7 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
 // estimate (attitude by the Euler rates, position by the velocity) for a bounded time.
 template <class T> void ControlTask<T>::update_estimate() {
-  hal::ImuSample imu;
+  hal::ImuSample& imu = imu_in_;  // members: no zeroing of the records every tick
   hal_.read_imu(imu);
   ++imu_age_;
   if (imu.fresh && cfg_.frozen_imu_ticks > 0) {  // a stuck sensor repeats its bits exactly
@@ -48,7 +48,7 @@ template <class T> void ControlTask<T>::update_estimate() {
       ++stats_.imu_faults;
     }
   }
-  hal::PoseSample pose;
+  hal::PoseSample& pose = pose_in_;
   hal_.read_pose(pose);
   ++pose_age_;
   bool pose_ok = false;

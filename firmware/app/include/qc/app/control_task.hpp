@@ -84,6 +84,8 @@ template <class T> class ControlTask {
   Vec3<T> gyro_ = zero3<T>();
   Vec3<T> accel_ = zero3<T>();
   AttitudeFilterParams<T> att_filter_{};
+  hal::ImuSample imu_in_{};    // the HAL's records, read into every tick (only `fresh` ones used)
+  hal::PoseSample pose_in_{};
   hal::ActuatorCommand cmd_{};
   hal::TelemetryRecord rec_{};
 };

@@ -1,14 +1,17 @@
-// Bounded-time math kernels for the control step (no libm calls, no data-dependent loops).
-// Each has a stated domain and an accuracy bound tested in tests/unit/test_fast_math.cpp:
-//   fast_log2(x)      x > 0 normal            abs error  <= 2e-7 + 6e-8 |log2 x| (result rounding)
-//   fast_exp2(y)      y in [-126, 127]        rel error  <= 3e-7 (float); clamped outside
-//   fast_pow(x, r)    x >= 0, |r log2 x| <= 126  rel error <= 2e-6 + 2e-7 |r log2 x|
-//   fast_exp(x)       x in [-87, 88]          rel error  <= 3e-7 + 7e-8 |x| (clamped outside)
-//   fast_atan2(y, x)  any finite y, x         abs error  <= 4e-7 rad
-//   fast_asin(x)      x in [-1, 1] (clamped)  abs error  <= 1e-6 rad
-//   fast_sincos(a)    |a| <= 1e4 rad          abs error  <= 5e-7 (|a| <= 2 pi), grows ~1e-7 |a|
-// Polynomials are truncated Taylor series on reduced ranges small enough that the truncation
-// error is below float rounding (the bound of each term is in its comment).
+// Bounded-time math kernels for the control step (no libm calls, no data-dependent loops, no
+// float->int conversions). Each has a stated domain and an accuracy bound tested in
+// tests/unit/test_fast_math.cpp:
+//   fast_log2(x)          x > 0 normal         abs error <= 2e-7 + 6e-8 |log2 x| (result rounding)
+//   fast_exp2_in_range(y) y in [-126, 127]     rel error <= 3e-7 (no clamp: callers bound y)
+//   fast_exp2(y)          any y                the same, y clamped to [-126, 127] first
+//   fast_pow(x, r)        x >= 0, |r log2 x| <= 126  rel error <= 2e-6 + 2e-7 |r log2 x|
+//   fast_exp(x)           x in [-87, 88]       rel error <= 3e-7 + 7e-8 |x| (clamped outside)
+//   fast_atan2(y, x)      any finite y, x      abs error <= 4e-7 rad
+//   fast_asin(x)          x in [-1, 1] (clamped)  abs error <= 1e-6 rad
+//   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 5e-7 (|a| <= 2 pi), grows ~1e-7 |a|
+// log2 and exp2 reduce by 16-entry tables (log2: the top four mantissa bits; exp2: n mod 16)
+// and then need only a degree-4 / degree-3 series; rounding to an integer is the magic-number
+// addition (x + 1.5 * 2^23), whose low mantissa bits are the integer.
 #pragma once
 #include <cmath>
 #include <cstdint>

@@ -136,6 +136,10 @@ template <class T, class V> inline T attitude_angle_error(const V& angle, const 
   return i == 2 ? wrap_pi(e) : e;
 }
 
+// True if v(0) + v(1) + v(2) is finite, which implies every element is (one check instead of
+// three; an overflowing sum of finite elements reports false, and callers then check each).
+template <class V> inline bool sum_is_finite(const V& v) { return std::isfinite(v(0) + v(1) + v(2)); }
+
 // NaN/Inf are replaced by `fallback`; finite values are clamped to [-limit, limit].
 template <class T> inline T finite_clamp(T x, T limit, T fallback = T(0)) {
   if (!std::isfinite(x)) return fallback;

@@ -62,12 +62,20 @@ Vec3<T> ndo_update(const NdoCoeffs<T>& c, NdoState<T>& st, const Vec3<T>& x2, co
     st.d_hat = zero3<T>();
     st.started = true;
   }
-  for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_clamp(st.d_hat(i), c.estimate_limit);
+  // A finite sum means every element is finite (NaN and Inf propagate): one check on the
+  // common path, the per-element fallbacks only when it fails (same results either way).
+  if (sum_is_finite(st.d_hat)) {
+    for (int i = 0; i < 3; ++i) st.d_hat(i) = clamp(st.d_hat(i), -c.estimate_limit, c.estimate_limit);
+  } else {
+    for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_clamp(st.d_hat(i), c.estimate_limit);
+  }
   st.x2_prev = x2;
   st.f_prev = f;
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(x2(i))) st.x2_prev(i) = T(0);
-    if (!std::isfinite(f(i))) st.f_prev(i) = T(0);
+  if (!sum_is_finite(x2) || !sum_is_finite(f)) {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(x2(i))) st.x2_prev(i) = T(0);
+      if (!std::isfinite(f(i))) st.f_prev(i) = T(0);
+    }
   }
   st.z = st.d_hat - c.gain.cwiseProduct(st.x2_prev);
   return st.d_hat;

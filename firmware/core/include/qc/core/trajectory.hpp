@@ -46,16 +46,21 @@ template <class T> Reference<T> trajectory_at(const TrajectoryParams<T>& p, doub
 
 // omega t mod 2 pi from an integer tick count without double arithmetic per tick (the M4 has
 // no double FPU): the phase per tick in 64-bit fixed-point turns, the product wraps modulo one
-// turn by itself. Error: 2^-64 turn per tick from rounding the step (1e-10 rad after 1e9 ticks).
+// turn by itself. Error: the step is computed in double (relative 1.1e-16, so 1.1e-16 |omega t|
+// after t) and the phase keeps the top 32 bits of the turn (1.5e-9 rad); tests/unit/
+// test_math_helpers.cpp checks both against a long-double reference up to 4e9 ticks.
 struct PhaseClock {
   std::uint64_t turns_per_tick = 0;
 };
 
 inline PhaseClock phase_clock(double omega_rad_s, double tick_s) {
-  double f = omega_rad_s * tick_s / 6.283185307179586;
-  f -= std::floor(f);  // [0, 1): negative rates wrap to the same phase
+  double f = omega_rad_s * tick_s / 6.283185307179586;  // turns per tick
+  const bool negative = f < 0.0;
+  f = std::fabs(f);
+  f -= std::floor(f);  // whole turns drop out; |f| is reduced before the sign so no bits are lost
   if (!(f >= 0.0 && f < 1.0)) f = 0.0;
-  return PhaseClock{std::uint64_t(std::ldexp(f, 63)) << 1};
+  const std::uint64_t step = std::uint64_t(std::ldexp(f, 63)) << 1;
+  return PhaseClock{negative ? std::uint64_t(0) - step : step};
 }
 
 // The phase at `tick` in [-pi, pi): the top 32 bits of the turn count as a signed fraction.

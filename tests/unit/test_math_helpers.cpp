@@ -1,0 +1,101 @@
+// The scalar helpers the laws share (math.hpp, trajectory.hpp): the shared-power evaluation,
+// log2_abs's floor, the float wrap_pi, the finite-sum check and the fixed-point phase clock.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include "qc/core/math.hpp"
+#include "qc/core/trajectory.hpp"
+
+TEST(AbsPower, IntegerExponentsByMultiplicationAreExact) {
+  for (int n = 0; n <= 8; ++n) {
+    const auto p = qc::abs_power(double(n));
+    EXPECT_EQ(p.whole, n);
+    for (double x : {-1.7, -0.3, 0.0, 0.25, 2.0}) EXPECT_DOUBLE_EQ(qc::eval(p, x), std::pow(std::fabs(x), n)) << n;
+  }
+  EXPECT_EQ(qc::abs_power(9.0).whole, -1);
+  EXPECT_EQ(qc::abs_power(2.0 / 3.0).whole, -1);
+  EXPECT_EQ(qc::abs_power(-1.0).whole, -1);
+}
+
+TEST(AbsPower, FractionalExponentMatchesPowInFloat) {
+  // The laws' fractional exponents (gamma - 1 = 0.1, 5/3 - 1, alpha, beta) over the bases they see.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> lx(-6, 3);
+  double worst = 0;
+  for (float r : {0.1f, 2.0f / 3.0f, 1.02f, 0.9f, 1.5f}) {
+    const auto p = qc::abs_power(r);
+    for (int i = 0; i < 20000; ++i) {
+      const float x = float(std::pow(10.0, lx(rng))) * (i % 2 ? -1.0f : 1.0f);
+      const double ref = std::pow(std::fabs(double(x)), double(r));
+      worst = std::fmax(worst, std::fabs(double(qc::eval(p, x)) / ref - 1));
+    }
+  }
+  EXPECT_LT(worst, 2e-6) << worst;
+}
+
+TEST(Log2Abs, FloorAndNonFinite) {
+  const double floor_log2 = -60.0;
+  EXPECT_EQ(qc::log2_abs(0.0), floor_log2);
+  EXPECT_EQ(qc::log2_abs(std::nan("")), floor_log2);
+  EXPECT_EQ(qc::log2_abs(-1e-30), floor_log2);
+  EXPECT_NEAR(qc::log2_abs(-8.0), 3.0, 1e-15);
+  EXPECT_NEAR(double(qc::log2_abs(0.0f)), floor_log2, 1e-6);
+  EXPECT_NEAR(double(qc::log2_abs(-8.0f)), 3.0, 1e-6);
+  EXPECT_TRUE(std::isfinite(qc::log2_abs(INFINITY)));  // float kernel: 128; never fed by the laws
+}
+
+TEST(WrapPi, FloatAgreesWithTheDoubleReference) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> big(-1e5, 1e5), small(-20, 20);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const float a = float(i % 2 ? big(rng) : small(rng));
+    const float w = qc::wrap_pi(a);
+    ASSERT_GE(w, -3.14159265f);
+    ASSERT_LT(w, 3.14159265f);
+    const double ref = qc::wrap_pi(double(a));  // the generic template, in double
+    double d = std::fabs(double(w) - ref);
+    d = std::fmin(d, std::fabs(d - 2 * M_PI));  // +-pi are the same angle
+    worst = std::fmax(worst, d / (1.2e-7 * std::fabs(double(a)) + 1e-6));
+  }
+  // Bound: float rounding of the k 2pi product and of the difference, an ulp of |a| at most
+  // (1.2e-7 |a|), plus 1e-6.
+  EXPECT_LT(worst, 1.0);
+  EXPECT_EQ(qc::wrap_pi(1.0f), 1.0f);  // in range: returned as it is
+  EXPECT_EQ(qc::wrap_pi(NAN), 0.0f);
+  EXPECT_EQ(qc::wrap_pi(INFINITY), 0.0f);
+  EXPECT_EQ(qc::wrap_pi(2e6f), 0.0f);  // beyond 1e6 rad: 0 (documented)
+  EXPECT_NEAR(qc::wrap_pi(7.0f), 7.0f - 6.2831853f, 1e-6f);
+  EXPECT_NEAR(qc::wrap_pi(-3.2f), -3.2f + 6.2831853f, 1e-6f);
+}
+
+TEST(SumIsFinite, ImpliesEveryElementFinite) {
+  using V = qc::Vec3<float>;
+  EXPECT_TRUE(qc::sum_is_finite(V(1, -2, 3)));
+  EXPECT_FALSE(qc::sum_is_finite(V(1, NAN, 3)));
+  EXPECT_FALSE(qc::sum_is_finite(V(INFINITY, -INFINITY, 0)));
+  EXPECT_FALSE(qc::sum_is_finite(V(3e38f, 3e38f, 0)));  // overflow: reported, callers then check each
+}
+
+TEST(PhaseClock, MatchesOmegaTModuloTwoPi) {
+  for (double omega : {1.0, -2.5, 0.0, 123.0}) {
+    for (double rate : {1000.0, 16000.0, 20000.0}) {
+      const qc::PhaseClock c = qc::phase_clock(omega, 1.0 / rate);
+      double worst = 0;
+      for (std::uint64_t tick : {0ull, 1ull, 7ull, 999ull, 123457ull, 100000000ull, 4000000000ull}) {
+        const long double two_pi = 6.28318530717958647692528676655900577L;
+        const long double wt = (long double)omega * (long double)tick / (long double)rate;  // x87: 64-bit mantissa
+        const double ref = double(wt - two_pi * std::floor(wt / two_pi + 0.5L));
+        double d = std::fabs(qc::phase_at<double>(c, tick) - ref);
+        d = std::fmin(d, 2 * M_PI - d);
+        // The step is rounded in double (1.1e-16 relative: 1.1e-16 |omega t| after t), and the
+        // phase keeps the top 32 bits of the turn (2 pi / 2^32 = 1.5e-9 rad).
+        worst = std::fmax(worst, d / (2.5e-16 * double(std::fabs(wt)) + 3e-9));
+      }
+      EXPECT_LT(worst, 1.0) << omega << " " << rate;
+    }
+  }
+}
