@@ -699,8 +699,8 @@ def sweep(elf_path, quick, want_cov, profile=False):
     if want_cov:
         def ctrl(name):
             return (name.startswith(("qc::", "(anonymous namespace)::BenchHal", "bench_")) or "qc::" in name) and not any(
-                x in name for x in ("discretise", "ControlTask(", "Controller<float>::Controller(", "paper_params", "Controller<float>::reset", "bench_init",
-                                    "fault_enter", "motors_emergency_stop", "~"))
+                x in name for x in ("discretise", "_coeffs<", "ControlTask(", "Controller<float>::Controller(", "paper_params", "Controller<float>::reset", "bench_init",
+                                    "fault_enter", "motors_emergency_stop", "bench_load", "~"))
 
         def libm(name):
             return not ctrl(name) and any(s for s in funcs if s[2] == name and any(a in an.hit for a in range(s[0], s[1], 2)))

@@ -65,6 +65,9 @@ struct Blocks {
   NdoState<float> ndo_state;
   CommandFilterCoeffs<float> filter;
   CommandFilterState<float> filter_state;
+  AttitudeNftsmcCoeffs<float> attitude;  // the laws' coefficients, built once as the controller does
+  PositionNftsmcCoeffs<float> position;
+  ThrustExtractionCoeffs<float> thrust;
 };
 
 alignas(Params<float>) __attribute__((section(".ccmram"))) unsigned char g_params_mem[sizeof(Params<float>)];
@@ -177,7 +180,10 @@ __attribute__((noinline, used)) void bench_init(std::uint32_t arg) {
                                     ndo_discretise(g_params->ndo_position, 1.0f / outer_hz),
                                     NdoState<float>{},
                                     command_filter_discretise(g_params->command_filter, 1.0f / inner_hz),
-                                    CommandFilterState<float>{}};
+                                    CommandFilterState<float>{},
+                                    attitude_nftsmc_coeffs(g_params->attitude),
+                                    position_nftsmc_coeffs(g_params->position),
+                                    thrust_extraction_coeffs(g_params->thrust)};
 }
 
 __attribute__((noinline, used)) void bench_reset() { g_ctrl->reset(); }
@@ -225,7 +231,7 @@ __attribute__((noinline, used)) void bench_blk_att_law() {
   ref.angle = Vec3<float>(0.0f, 0.0f, yaw);
   ref.rate = Vec3<float>(0.0f, 0.0f, yaw_rate);
   ref.acc = Vec3<float>(0.0f, 0.0f, yaw_acc);
-  const AttitudeLawOutput<float> o = attitude_nftsmc(g_params->attitude, in3(g_bench_in.euler),
+  const AttitudeLawOutput<float> o = attitude_nftsmc(g_blk->attitude, in3(g_bench_in.euler),
                                                      in3(g_bench_in.euler_rate), ref,
                                                      in3(g_bench_in.drift), in3(g_bench_in.d_hat));
   sink(0, o.u(0) + o.u(1) + o.u(2));
@@ -234,7 +240,7 @@ __attribute__((noinline, used)) void bench_blk_att_law() {
 
 // Position law Eq.(23)-(36).
 __attribute__((noinline, used)) void bench_blk_pos_law() {
-  const PositionLawOutput<float> o = position_nftsmc(g_params->position, in3(g_bench_in.pos),
+  const PositionLawOutput<float> o = position_nftsmc(g_blk->position, in3(g_bench_in.pos),
                                                      in3(g_bench_in.vel), input_ref(),
                                                      in3(g_bench_in.drift), in3(g_bench_in.d_hat));
   sink(0, o.u(0) + o.u(1) + o.u(2));
@@ -243,7 +249,7 @@ __attribute__((noinline, used)) void bench_blk_pos_law() {
 
 // Eq.(39): thrust vector -> U4, phi_d, theta_d.
 __attribute__((noinline, used)) void bench_blk_eq39() {
-  const ThrustCommand<float> t = thrust_vector_to_attitude(g_params->thrust, in3(g_bench_in.u_thrust),
+  const ThrustCommand<float> t = thrust_vector_to_attitude(g_blk->thrust, in3(g_bench_in.u_thrust),
                                                            float(g_bench_in.psi));
   sink(0, t.u4 + t.phi_d + t.theta_d);
   sink(1, float(t.uz_floored | t.tilt_limited << 1));
