@@ -98,11 +98,12 @@ T attitude_control_channel(const AttitudeNftsmcParams<T>& p, T lambda, T rho, T 
 }
 
 // All three channels. e = xi - xi_d with the yaw error wrapped to [-pi, pi).
+// Written into `out` (the controller's own record: no copy of the output per tick).
 template <class T>
-AttitudeLawOutput<T> attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle,
-                                     const Vec3<T>& rate, const AttitudeReference<T>& ref,
-                                     const Vec3<T>& drift, const Vec3<T>& d_hat) {
-  AttitudeLawOutput<T> out;
+void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, const Vec3<T>& rate,
+                     const AttitudeReference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
+                     AttitudeLawOutput<T>& out) {
+  out.limited = false;
   for (int i = 0; i < 3; ++i) {
     const T e = attitude_angle_error<T>(angle, ref.angle, i);
     const T edot = rate(i) - ref.rate(i);
@@ -113,6 +114,14 @@ AttitudeLawOutput<T> attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec
     out.u(i) = attitude_control_channel(c, i, out.s(i), edot, edot_pow, drift(i), ref.acc(i), d_hat(i));
     out.limited = out.limited || !(std::fabs(out.u(i)) < c.output_limit);
   }
+}
+
+template <class T>
+AttitudeLawOutput<T> attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle,
+                                     const Vec3<T>& rate, const AttitudeReference<T>& ref,
+                                     const Vec3<T>& drift, const Vec3<T>& d_hat) {
+  AttitudeLawOutput<T> out;
+  attitude_nftsmc(c, angle, rate, ref, drift, d_hat, out);
   return out;
 }
 

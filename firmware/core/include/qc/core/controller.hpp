@@ -84,7 +84,7 @@ template <class T> class Controller {
     const Vec3<T> no_d_hat = zero3<T>();
     switch (p_.controller) {
       case ControllerKind::Nftsmc:
-        o.law = position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat);
+        position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat, o.law);
         break;
       case ControllerKind::IbsSmc:
         o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, no_d_hat);
@@ -96,7 +96,7 @@ template <class T> class Controller {
         o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
         break;
     }
-    o.thrust = thrust_vector_to_attitude(thrust_, o.law.u, x.euler(2));
+    thrust_vector_to_attitude(thrust_, o.law.u, x.euler(2), o.thrust);
     if (p_.controller == ControllerKind::IbsSmc) {
       // Anti-windup: x, y freeze on the tilt cone, z on the U_z floor, each on its output limit.
       const Vec3<T>& lim = p_.ibs_position.output_limit;
@@ -123,7 +123,7 @@ template <class T> class Controller {
     const Vec3<T> no_d_hat = zero3<T>();
     switch (p_.controller) {
       case ControllerKind::Nftsmc:
-        o.law = attitude_nftsmc(attitude_, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+        attitude_nftsmc(attitude_, x.euler, x.euler_rate, o.ref, drift, o.d_hat, o.law);
         break;
       case ControllerKind::IbsSmc:
         o.law = attitude_ibs_smc(p_.ibs_attitude, st_.ibs_attitude, x.euler, x.euler_rate, o.ref, drift,
@@ -137,7 +137,7 @@ template <class T> class Controller {
         break;
     }
     o.u_cmd = Vec4<T>(o.law.u(0), o.law.u(1), o.law.u(2), st_.outer.thrust.u4);
-    o.mixer = mix(mixer_, o.u_cmd);
+    mix(mixer_, o.u_cmd, o.mixer);
     if (p_.controller == ControllerKind::IbsSmc) {
       // Anti-windup: roll/pitch freeze on mixer roll/pitch saturation, yaw on yaw saturation.
       const T lim = p_.ibs_attitude.output_limit;

@@ -55,8 +55,9 @@ template <class T> Vec4<T> rotor_squares_to_u(const MixerCoeffs<T>& c, const Vec
                  c.yaw * (n(1) + n(3) - n(0) - n(2)), c.thrust * (n(0) + n(1) + n(2) + n(3)));
 }
 
-template <class T> MixerOutput<T> mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd) {
-  MixerOutput<T> out;
+// Written into `out` (the controller's own record: no copy of the output per tick).
+template <class T> void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, MixerOutput<T>& out) {
+  out.saturation = MixerSaturation{};
   Vec4<T> u;
   for (int i = 0; i < 4; ++i) u(i) = std::isfinite(u_cmd(i)) ? u_cmd(i) : T(0);
   const T span = c.n_max - c.n_min;
@@ -100,6 +101,11 @@ template <class T> MixerOutput<T> mix(const MixerCoeffs<T>& c, const Vec4<T>& u_
   for (int i = 0; i < 4; ++i) n(i) = clamp(collective + diff(i), c.n_min, c.n_max);
   out.rotor_speed = n.cwiseSqrt();
   out.u_achieved = rotor_squares_to_u(c, n);
+}
+
+template <class T> MixerOutput<T> mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd) {
+  MixerOutput<T> out;
+  mix(c, u_cmd, out);
   return out;
 }
 

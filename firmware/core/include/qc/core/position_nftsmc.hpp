@@ -111,11 +111,12 @@ T position_control_axis(const PositionNftsmcParams<T>& p, T v1, T v2, T tau, T e
                                ref_acc, d_hat);
 }
 
+// Written into `out` (the controller's own record: no copy of the output per tick).
 template <class T>
-PositionLawOutput<T> position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos,
-                                     const Vec3<T>& vel, const Reference<T>& ref,
-                                     const Vec3<T>& drift, const Vec3<T>& d_hat) {
-  PositionLawOutput<T> out;
+void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const Vec3<T>& vel,
+                     const Reference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
+                     PositionLawOutput<T>& out) {
+  out.limited = false;
   for (int i = 0; i < 3; ++i) {
     const T eps = clamp(pos(i) - ref.pos(i), -c.eps_limit, c.eps_limit);
     const T epsdot = clamp(vel(i) - ref.vel(i), -c.epsdot_limit, c.epsdot_limit);
@@ -127,6 +128,14 @@ PositionLawOutput<T> position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec
                                      d_hat(i));
     out.limited = out.limited || !(std::fabs(out.u(i)) < c.output_limit(i));
   }
+}
+
+template <class T>
+PositionLawOutput<T> position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos,
+                                     const Vec3<T>& vel, const Reference<T>& ref,
+                                     const Vec3<T>& drift, const Vec3<T>& d_hat) {
+  PositionLawOutput<T> out;
+  position_nftsmc(c, pos, vel, ref, drift, d_hat, out);
   return out;
 }
 

@@ -35,9 +35,11 @@ template <class T> ThrustExtractionCoeffs<T> thrust_extraction_coeffs(const Thru
 //   U4 = |U|, phi_d = asin((Ux s_psi - Uy c_psi)/U4), theta_d = atan((Ux c_psi + Uy s_psi)/Uz).
 // With a = Ux s_psi - Uy c_psi, b = Ux c_psi + Uy s_psi (a rotation: a^2 + b^2 + Uz^2 = U4^2),
 // phi_d = atan2(a, sqrt(b^2 + Uz^2)), the same angle without asin's division and clamp.
+// Written into `out` (the controller's own record: no copy of the output per tick).
 template <class T>
-ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi) {
-  ThrustCommand<T> out;
+void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi, ThrustCommand<T>& out) {
+  out.uz_floored = false;
+  out.tilt_limited = false;
   T ux = std::isfinite(u(0)) ? u(0) : T(0);
   T uy = std::isfinite(u(1)) ? u(1) : T(0);
   T uz = std::isfinite(u(2)) ? u(2) : c.uz_min;
@@ -68,6 +70,12 @@ ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, c
   out.phi_d = m::atan2(a, std::sqrt(b * b + uz * uz));
   out.theta_d = m::atan2(b, uz);  // = atan(b/uz) since uz >= uz_min > 0
   out.u_used = Vec3<T>(ux, uy, uz);
+}
+
+template <class T>
+ThrustCommand<T> thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi) {
+  ThrustCommand<T> out;
+  thrust_vector_to_attitude(c, u, psi, out);
   return out;
 }
 
