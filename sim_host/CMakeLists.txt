@@ -22,3 +22,4 @@ target_include_directories(sim_host_libm PRIVATE include ${src}/hal/host/include
 target_link_libraries(sim_host_libm PRIVATE qc_plant qc_hal_api)
 target_compile_definitions(sim_host_libm PRIVATE QC_FAST_MATH=0)
 qc_set_warnings(sim_host_libm)
+set_source_files_properties(src/plant.cpp src/scenario.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -45,6 +45,13 @@ template <class T> void inject_fault(const FaultSpec& f, double t, app::ControlT
   }
 }
 
+// std::remainder(x, 2 pi), without the libm call for |x| <= pi (where it returns x exactly:
+// the quotient rounds to 0, a tie at |x| = pi to the even 0).
+double wrap_2pi_remainder(double x) {
+  constexpr double two_pi = 2.0 * 3.141592653589793;
+  return std::fabs(x) <= 0.5 * two_pi ? x : std::remainder(x, two_pi);
+}
+
 bool finite_state(const PlantState& x) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(x.euler[i]) || !std::isfinite(x.rate[i]) || !std::isfinite(x.pos[i]) ||
@@ -112,6 +119,10 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   const auto ticks = static_cast<std::uint64_t>(std::llround(cfg.duration_s * inner));
   const std::uint64_t log_every = std::max<std::uint64_t>(1, std::llround(inner / std::max(cfg.log_rate_hz, 1e-3)));
 
+  DisturbanceGrid grid(dist, h, substeps);
+  // With ideal actuators the mixer's rotor limits are not in the loop: count only the laws'.
+  const std::uint8_t mask = cfg.actuators == ActuatorMode::Ideal ? 0xF0 : 0xFF;
+  std::uint64_t log_countdown = 0;
   for (std::uint64_t k = 0; k < ticks; ++k) {
     const double t = double(k) * period;
     inject_fault(cfg.fault, t, task, plant);
@@ -119,16 +130,16 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     const hal::ActuatorCommand& cmd = hal.last_command();
     const hal::TelemetryRecord& rec = hal.last_telemetry();
     const PlantState& x = plant.state();
-    const Disturbance d = dist(t);
+    // The disturbance at this period's RK4 stage times; [0] is d(t).
+    const Disturbance* dg = cfg.reference_plant ? nullptr : grid.fill(t);
+    const Disturbance d = dg ? dg[0] : dist(t);
 
     std::array<double, 3> ep, ea;
     for (int i = 0; i < 3; ++i) {
       ep[i] = x.pos[i] - double(rec.ref_pos[i]);
       ea[i] = x.euler[i] - double(rec.ref_euler[i]);
     }
-    ea[2] = std::remainder(ea[2], 2.0 * 3.141592653589793);
-    // With ideal actuators the mixer's rotor limits are not in the loop: count only the laws'.
-    const std::uint8_t mask = cfg.actuators == ActuatorMode::Ideal ? 0xF0 : 0xFF;
+    ea[2] = wrap_2pi_remainder(ea[2]);
     const bool sat = (rec.saturation & mask) != 0;
     ++acc.total;
     acc.saturated += sat ? 1 : 0;
@@ -150,7 +161,8 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
         acc.ndo_sq[i] += e * e;
       }
     }
-    if (sink && k % log_every == 0) {
+    if (sink && log_countdown-- == 0) {
+      log_countdown = log_every - 1;
       SilSample s;
       s.t = t;
       s.x = x;
@@ -182,7 +194,10 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     if (t >= cfg.duration_s - 2.0) sum.final_error_m = std::max(sum.final_error_m, en);
     sum.max_tilt_rad = std::max({sum.max_tilt_rad, std::fabs(x.euler[0]), std::fabs(x.euler[1])});
     plant.set_command(u, w);
-    for (int j = 0; j < substeps; ++j) plant.step(t + j * h, h, dist);
+    if (dg)
+      plant.advance(h, substeps, dg);
+    else
+      for (int j = 0; j < substeps; ++j) plant.step_reference(t + j * h, h, dist);
     hal.advance_tick();
 
     // Away from the reference is the expected response once a failsafe has taken over.

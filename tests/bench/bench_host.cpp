@@ -7,6 +7,8 @@
 #include "qc/core/controller.hpp"
 #include "qc/core/params.hpp"
 #include "qc/core/trajectory.hpp"
+#include "qc/sim/plant.hpp"
+#include "qc/sim/scenario.hpp"
 #include "qc/sim/sil.hpp"
 
 namespace {
@@ -53,6 +55,38 @@ void BM_SilScenario2(benchmark::State& state) {
   state.counters["sim_s_per_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SilScenario2)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The plant's share of one SIL control period (1 ms): the disturbance table of the RK4 stage
+// times, ten RK4 steps of 1e-4 s, and what the host HAL reads from the plant (gyro, accelerometer).
+void BM_PlantPeriod(benchmark::State& state) {
+  const qc::sim::ScenarioSpec spec = qc::sim::scenario_spec(2);
+  const qc::sim::DisturbanceModel dist(spec, 1e6, 1);
+  const qc::Airframe<double> af = qc::flight_params<double>().airframe;
+  qc::sim::Plant plant(af, qc::sim::ActuatorMode::Rotors);
+  const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
+  plant.mutable_state().rotor = {hover, hover, hover, hover};
+  qc::sim::DisturbanceGrid grid(dist, 1e-4, 10);
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const double t = double(k) * 1e-3;
+    const double a = 20.0 * std::sin(t);
+    plant.set_command({0, 0, 0, 0}, {hover + a, hover - a, hover + a, hover - a});
+    plant.advance(1e-4, 10, grid.fill(t));
+    benchmark::DoNotOptimize(plant.body_rates());
+    benchmark::DoNotOptimize(plant.specific_force());
+    ++k;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlantPeriod);
+
+void BM_DisturbanceGrid(benchmark::State& state) {
+  const qc::sim::DisturbanceModel dist(qc::sim::scenario_spec(2), 1e6, 1);
+  qc::sim::DisturbanceGrid grid(dist, 1e-4, 10);
+  std::uint64_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(grid.fill(double(k++) * 1e-3));
+}
+BENCHMARK(BM_DisturbanceGrid);
 
 }  // namespace
 

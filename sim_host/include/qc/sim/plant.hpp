@@ -1,6 +1,17 @@
 // The software plant: the corrected Eq.(1) integrated by RK4, with ideal or rotor actuators.
 // Written independently of the core's model functions (only the Airframe data record is shared),
 // so a transcription error in the controller's model shows up as a tracking error in the SIL.
+//
+// Two implementations of the same RK4 step on the same equations:
+//  * advance()/step(): the one the SIL runs. Per step it needs no libm call: the sines and cosines
+//    of the Euler angles are carried along with the state (angle addition from the step's start
+//    with a short Taylor series of the small increment, exact to ~1e-16, re-taken from libm every
+//    kTrigResyncSteps steps and whenever the angles were changed from outside), the coefficients
+//    of Eq.(1) are precomputed (multiplications instead of divisions) and the disturbance is taken
+//    from a table of the stage times (DisturbanceGrid) instead of being evaluated per stage.
+//  * step_reference(): the straightforward formulation (libm sin/cos of the angles at each of the
+//    four stages, divisions, d(t) at each stage time), kept as the reference that
+//    tests/sil/test_plant.cpp compares advance() against.
 #pragma once
 #include <array>
 
@@ -20,12 +31,20 @@ using Disturbance = std::array<double, 6>;  // d1..d6 as in Eq.(2): added to the
 
 class Plant {
  public:
+  // Steps between two libm evaluations of the carried sin/cos (bounds their rounding drift).
+  static constexpr int kTrigResyncSteps = 256;
+
   Plant(const Airframe<double>& af, ActuatorMode mode);
 
   // Ideal: U1..U4 applied directly. Rotors: rotor-speed commands through lag and limits.
   void set_command(const std::array<double, 4>& u, const std::array<double, 4>& rotor_cmd);
-  // One RK4 step of length h; d(t) is sampled at the stage times.
+  // One RK4 step of length h; d is sampled at t, t + h/2 (once, for stages 2 and 3) and t + h.
   template <class DistFn> void step(double t, double h, const DistFn& d);
+  // n RK4 steps of length h. grid[m] is the disturbance at t0 + m h/2, m = 0..2n (stage 1 of
+  // step j uses grid[2j], stages 2 and 3 grid[2j+1], stage 4 grid[2j+2]).
+  void advance(double h, int n, const Disturbance* grid);
+  // The reference formulation of one RK4 step (see the top of this file).
+  template <class DistFn> void step_reference(double t, double h, const DistFn& d);
 
   const PlantState& state() const { return x_; }
   PlantState& mutable_state() { return x_; }
@@ -41,7 +60,16 @@ class Plant {
   void set_rotor_fault(int index, double speed) { fault_rotor_ = index; fault_speed_ = speed; }
 
  private:
-  PlantState derivative(const PlantState& x, const Disturbance& d) const;
+  // sin and cos of the three Euler angles, valid for the angles in `at`.
+  struct Trig {
+    double s[3], c[3];
+    std::array<double, 3> at;
+  };
+  template <bool kLag, bool kRotors> void advance_impl(double h, int n, const Disturbance* grid);
+  void resync_trig();
+  bool trig_valid() const { return trig_.at == x_.euler; }
+  void current_trig(double s[3], double c[3]) const;  // cache if valid, libm otherwise
+  PlantState derivative_reference(const PlantState& x, const Disturbance& d) const;
 
   Airframe<double> af_;
   ActuatorMode mode_;
@@ -50,16 +78,27 @@ class Plant {
   std::array<double, 3> last_accel_{};
   double fault_speed_ = 0;
   PlantState x_{};
+  // Precomputed coefficients of Eq.(1) (advance() only).
+  double gyro_[3], damp_rate_[3], damp_vel_[3];  // a1, a3, a5; a2, a4, a6; a7, a8, a9
+  double u_roll_, u_pitch_, u_yaw_, u_thrust_;   // l kappa/Ix, l kappa/Iy, tau/Iz, kappa/m
+  double inv_motor_tc_ = 0;                      // 1/motor_time_constant (0: no lag)
+  Trig trig_{};
+  int steps_since_sync_ = kTrigResyncSteps;
 };
 
 PlantState plant_axpy(const PlantState& x, double h, const PlantState& k);
 
 template <class DistFn> void Plant::step(double t, double h, const DistFn& d) {
-  const PlantState k1 = derivative(x_, d(t));
+  const Disturbance grid[3] = {d(t), d(t + 0.5 * h), d(t + h)};
+  advance(h, 1, grid);
+}
+
+template <class DistFn> void Plant::step_reference(double t, double h, const DistFn& d) {
+  const PlantState k1 = derivative_reference(x_, d(t));
   last_accel_ = k1.vel;
-  const PlantState k2 = derivative(plant_axpy(x_, 0.5 * h, k1), d(t + 0.5 * h));
-  const PlantState k3 = derivative(plant_axpy(x_, 0.5 * h, k2), d(t + 0.5 * h));
-  const PlantState k4 = derivative(plant_axpy(x_, h, k3), d(t + h));
+  const PlantState k2 = derivative_reference(plant_axpy(x_, 0.5 * h, k1), d(t + 0.5 * h));
+  const PlantState k3 = derivative_reference(plant_axpy(x_, 0.5 * h, k2), d(t + 0.5 * h));
+  const PlantState k4 = derivative_reference(plant_axpy(x_, h, k3), d(t + h));
   PlantState sum = plant_axpy(k1, 2.0, k2);
   sum = plant_axpy(sum, 2.0, k3);
   sum = plant_axpy(sum, 1.0, k4);

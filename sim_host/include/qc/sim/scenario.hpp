@@ -31,10 +31,40 @@ class DisturbanceModel {
   DisturbanceModel(const ScenarioSpec& spec, double duration_s, std::uint64_t seed);
   Disturbance operator()(double t) const;
   static Disturbance paper(double t);  // scenario 2's d1..d6
+  const ScenarioSpec& spec() const { return spec_; }
+  // The random part alone (zero outside scenario 3), unscaled.
+  bool has_random() const { return !random_.empty(); }
+  const Disturbance& random_at(double t) const;
 
  private:
   ScenarioSpec spec_;
   std::vector<Disturbance> random_;  // one sample per hold interval
+};
+
+// A DisturbanceModel sampled at the RK4 stage times of one control period, for Plant::advance:
+// fill(t) returns d at t + m h/2, m = 0..2n, equal to the model's operator() at those times
+// except for rounding: the three sines of paper() come from phasors rotated by the fixed angles
+// w h/2 (w = 1, 0.1, 0.5), re-taken from libm every kResyncFills calls and whenever t is not the
+// previous call's t + n h (to 1e-6 h); the random part is indexed with the same time expressions as
+// the stage times of the reference step (t + j h + h/2, t + j h + h), so no stage can land in a
+// different hold interval.
+class DisturbanceGrid {
+ public:
+  static constexpr int kResyncFills = 64;
+  DisturbanceGrid(const DisturbanceModel& model, double h, int n);
+  const Disturbance* fill(double t);
+  int size() const { return 2 * n_ + 1; }
+
+ private:
+  void sync(double t);
+  const DisturbanceModel& model_;
+  double h_;
+  int n_;
+  std::vector<Disturbance> d_;
+  double ps_[3] = {0, 0, 0}, pc_[3] = {1, 1, 1};  // sin, cos of w tau at the last sample
+  double rs_[3] = {0, 0, 0}, rc_[3] = {1, 1, 1};  // sin, cos of w h/2
+  double next_t_ = 0;                              // t of a continuing call
+  int fills_since_sync_ = kResyncFills;
 };
 
 }  // namespace qc::sim

@@ -29,6 +29,9 @@ struct SilConfig {
   double settling_tolerance_m = 0.1;
   double divergence_limit_m = 50;    // |position error| that declares divergence (while Armed)
   FaultSpec fault{};
+  // Integrate with Plant::step_reference (libm at every RK4 stage, d(t) per stage) instead of
+  // Plant::advance: the slow reference formulation, for tests/sil/test_plant.cpp.
+  bool reference_plant = false;
 };
 
 // One logged row (sampled at log_rate_hz).
