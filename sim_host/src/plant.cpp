@@ -2,19 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#define QC_PLANT_AVX2 1
+#include <immintrin.h>
+#else
+#define QC_PLANT_AVX2 0
+#endif
 
 namespace qc::sim {
 namespace {
 
-// sin(a + d), cos(a + d) from sin a, cos a and a small increment d (an RK4 stage offset or the
-// step's increment: h times an Euler rate). Taylor series of sin d, cos d; truncation error
-// (absolute, on a result of magnitude <= 1): |d| <= 1e-3: d^5/120 <= 8.4e-18 (sin), d^6/720 <=
-// 1.4e-21 (cos); |d| <= 0.05: d^9/9! <= 5.4e-18, d^10/10! <= 2.7e-20; beyond: libm. Each is far
-// below the 1.1e-16 rounding unit of the result; the angle-addition step itself adds ~2 ulp.
-[[gnu::always_inline]] inline void rotate(double s, double c, double d, double& so, double& co) {
+// sin d and cos d of a small increment d (an RK4 stage offset or a step's increment: h times an
+// Euler rate), for sin(a + d) = sin a cos d + cos a sin d. Taylor series; truncation error
+// (absolute, on a result of magnitude <= 1): |d| <= 1e-3 (rates up to 10 rad/s at h = 1e-4 s):
+// d^5/120 <= 8.4e-18 (sin), d^6/720 <= 1.4e-21 (cos); |d| <= 0.05: d^9/9! <= 5.4e-18,
+// d^10/10! <= 2.7e-20; beyond: libm. Each is far below the 1.1e-16 rounding unit of the result;
+// the angle addition itself adds ~2 ulp.
+constexpr double kSmall = 1e-3;
+[[gnu::noinline]] void sincos_increment(double d, double& sd, double& cd) {
   const double d2 = d * d;
-  double sd, cd;
-  if (std::fabs(d) <= 1e-3) {
+  if (std::fabs(d) <= kSmall) {
     sd = d - d * d2 * (1.0 / 6.0);
     cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0));
   } else if (std::fabs(d) <= 0.05) {
@@ -24,8 +34,52 @@ namespace {
     sd = std::sin(d);
     cd = std::cos(d);
   }
-  so = s * cd + c * sd;
-  co = c * cd - s * sd;
+}
+
+// Pairs of doubles (GCC/clang vector extension; SSE2 on x86-64): the kernel below works on
+// (phi, theta), (psi, r), (p, q), (x, y), (z, vz), (vx, vy), (W1, W2), (W3, W4). Element-wise
+// IEEE operations: the same results as the scalar code would give, op for op.
+using v2 = double __attribute__((vector_size(16)));
+[[gnu::always_inline]] inline v2 bc(double a) { return v2{a, a}; }
+[[gnu::always_inline]] inline v2 swp(v2 a) { return v2{a[1], a[0]}; }
+[[gnu::always_inline]] inline v2 load2(const double* p) { return v2{p[0], p[1]}; }
+[[gnu::always_inline]] inline v2 clamp2(v2 a, v2 lo, v2 hi) {
+#if defined(__SSE2__)
+  return _mm_min_pd(_mm_max_pd(a, lo), hi);
+#else
+  return v2{std::min(std::max(a[0], lo[0]), hi[0]), std::min(std::max(a[1], lo[1]), hi[1])};
+#endif
+}
+
+// (S, C) = sin, cos of two angles, advanced by the increments D.
+[[gnu::always_inline]] inline void rotate2(v2 S, v2 C, v2 D, v2& So, v2& Co) {
+  v2 sd, cd;
+  if (std::fabs(D[0]) <= kSmall && std::fabs(D[1]) <= kSmall) {
+    const v2 D2 = D * D;
+    sd = D - D * D2 * bc(1.0 / 6.0);
+    cd = bc(1.0) - D2 * (bc(0.5) - D2 * bc(1.0 / 24.0));
+  } else {
+    double s0, c0, s1, c1;
+    sincos_increment(D[0], s0, c0);
+    sincos_increment(D[1], s1, c1);
+    sd = v2{s0, s1};
+    cd = v2{c0, c1};
+  }
+  So = S * cd + C * sd;
+  Co = C * cd - S * sd;
+}
+
+// T = (cos, sin) of one angle, advanced by d.
+[[gnu::always_inline]] inline v2 rotate1(v2 T, double d) {
+  double sd, cd;
+  if (std::fabs(d) <= kSmall) {
+    const double d2 = d * d;
+    sd = d - d * d2 * (1.0 / 6.0);
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0));
+  } else {
+    sincos_increment(d, sd, cd);
+  }
+  return T * bc(cd) + swp(T) * v2{-1.0, 1.0} * bc(sd);  // (c cd - s sd, s cd + c sd)
 }
 
 }  // namespace
@@ -47,6 +101,7 @@ Plant::Plant(const Airframe<double>& af, ActuatorMode mode) : af_(af), mode_(mod
   u_thrust_ = af.kappa / af.mass;
   if (af.motor_time_constant > 0.0) inv_motor_tc_ = 1.0 / af.motor_time_constant;
   resync_trig();
+  set_avx2(true);
 }
 
 void Plant::set_command(const std::array<double, 4>& u, const std::array<double, 4>& rotor_cmd) {
@@ -150,16 +205,24 @@ PlantState Plant::derivative_reference(const PlantState& x, const Disturbance& d
 // gives, with e = W - W_cmd at the step's start, the stage values W_cmd + g_s e and the new
 // W_cmd + R e, with g_s and R computed below by running the same RK4 stages on e = 1: the same
 // numbers as the per-stage form up to rounding.
-template <bool kLag, bool kRotors> void Plant::advance_impl(double h, int n, const Disturbance* grid) {
+template <bool kLag, bool kRotors> void Plant::advance_impl(double h, int n, const StageDisturbance* grid) {
   if (!trig_valid()) resync_trig();
   const double hh = 0.5 * h, h6 = h / 6.0;
-  const double g = af_.gravity;
+  const v2 HH = bc(hh), H = bc(h), H6 = bc(h6), TWO = bc(2.0);
+  const v2 GA = {gyro_[0], gyro_[1]}, DR = {damp_rate_[0], damp_rate_[1]}, DV = {damp_vel_[0], damp_vel_[1]};
+  const double ga2 = gyro_[2], dr2 = damp_rate_[2], dv2 = damp_vel_[2], g = af_.gravity;
+  const v2 CU = {u_roll_, u_pitch_};
+  const double cu_yaw = u_yaw_, cu_thrust = u_thrust_;
   // Per-rotor speed bounds; a faulted rotor is pinned at its fault speed.
   double lo[4], hi[4];
   for (int i = 0; i < 4; ++i) {
     lo[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_min;
     hi[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_max;
   }
+  const v2 LO01 = {lo[0], lo[1]}, LO23 = {lo[2], lo[3]}, HI01 = {hi[0], hi[1]}, HI23 = {hi[2], hi[3]};
+  const v2 WC01 = {rotor_cmd_[0], rotor_cmd_[1]}, WC23 = {rotor_cmd_[2], rotor_cmd_[3]};
+  const v2 UC01 = {u_cmd_[0], u_cmd_[1]};
+  const double uc2 = u_cmd_[2], uc3 = u_cmd_[3];
   double g2 = 1, g3 = 1, g4 = 1, gr = 1;
   if constexpr (kLag) {
     const double k1 = -inv_motor_tc_;
@@ -171,126 +234,299 @@ template <bool kLag, bool kRotors> void Plant::advance_impl(double h, int n, con
     const double k4 = -inv_motor_tc_ * g4;
     gr = 1.0 + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
-  const double wc[4] = {rotor_cmd_[0], rotor_cmd_[1], rotor_cmd_[2], rotor_cmd_[3]};
-  const double ucmd[4] = {u_cmd_[0], u_cmd_[1], u_cmd_[2], u_cmd_[3]};
-  const double ga[3] = {gyro_[0], gyro_[1], gyro_[2]};
-  const double dr[3] = {damp_rate_[0], damp_rate_[1], damp_rate_[2]};
-  const double dv[3] = {damp_vel_[0], damp_vel_[1], damp_vel_[2]};
-  const double cu[4] = {u_roll_, u_pitch_, u_yaw_, u_thrust_};
 
-  // k = f(r, v, rotor speeds w, sin/cos of the stage angles, d): kr (Euler accelerations), kv.
-  const auto deriv = [&](const double* r, const double* v, const double* w, const double* s,
-                         const double* c, const Disturbance& d, double* kr,
-                         double* kv) __attribute__((always_inline)) {
-    double u[4];
+  // k = f(stage values, sin/cos of the stage angles, d): KR = (p', q') of (p, q) = R, kr2 = r',
+  // KV = (vx', vy'), kvz = vz'.
+  const auto deriv = [&](v2 R, double r2, v2 V, double vz, v2 W01, v2 W23, v2 S, v2 C, v2 T,
+                         const StageDisturbance& d, v2& KR, double& kr2, v2& KV,
+                         double& kvz) __attribute__((always_inline)) {
+    v2 U01;
+    double u2, u3;
     if constexpr (kRotors) {
-      double w2[4];
-      for (int i = 0; i < 4; ++i) {
-        const double wl = std::min(std::max(w[i], lo[i]), hi[i]);
-        w2[i] = wl * wl;
-      }
-      u[0] = cu[0] * (w2[3] - w2[1]);
-      u[1] = cu[1] * (w2[2] - w2[0]);
-      u[2] = cu[2] * (w2[1] + w2[3] - w2[0] - w2[2]);
-      u[3] = cu[3] * (w2[0] + w2[1] + w2[2] + w2[3]);
+      const v2 A = clamp2(W01, LO01, HI01), B = clamp2(W23, LO23, HI23);
+      const v2 A2 = A * A, B2 = B * B;  // (W1^2, W2^2), (W3^2, W4^2)
+      U01 = CU * swp(B2 - A2);          // l kappa (W4^2 - W2^2)/Ix, l kappa (W3^2 - W1^2)/Iy
+      const v2 Sm = A2 + B2;            // (W1^2 + W3^2, W2^2 + W4^2)
+      u2 = cu_yaw * (Sm[1] - Sm[0]);
+      u3 = cu_thrust * (Sm[0] + Sm[1]);
     } else {
-      for (int i = 0; i < 4; ++i) u[i] = ucmd[i];
+      U01 = UC01;
+      u2 = uc2;
+      u3 = uc3;
     }
-    kr[0] = ga[0] * r[1] * r[2] - dr[0] * r[0] + u[0] + d[0];
-    kr[1] = ga[1] * r[0] * r[2] - dr[1] * r[1] + u[1] + d[1];
-    kr[2] = ga[2] * r[0] * r[1] - dr[2] * r[2] + u[2] + d[2];
-    const double sf = s[0], cf = c[0], st = s[1], ct = c[1], sp = s[2], cp = c[2];
-    const double cfst = cf * st;
-    kv[0] = (cfst * cp + sf * sp) * u[3] - dv[0] * v[0] + d[3];
-    kv[1] = (cfst * sp - sf * cp) * u[3] - dv[1] * v[1] + d[4];
-    kv[2] = cf * ct * u[3] - g - dv[2] * v[2] + d[5];
+    KR = GA * swp(R) * bc(r2) - DR * R + U01 + load2(d.rot);
+    kr2 = ga2 * R[0] * R[1] - dr2 * r2 + u2 + d.rot[2];
+    const double sf = S[0], st = S[1], cf = C[0], ct = C[1];
+    // Third column of R = Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct).
+    const v2 B01 = bc(cf * st) * T + bc(sf) * (swp(T) * v2{1.0, -1.0});
+    KV = B01 * bc(u3) - DV * V + load2(d.trans);
+    kvz = cf * ct * u3 - g - dv2 * vz + d.trans[2];
   };
 
-  double e[3], r[3], p[3], v[3], w[4], S[3], C[3];
-  for (int i = 0; i < 3; ++i) {
-    e[i] = x_.euler[i];
-    r[i] = x_.rate[i];
-    p[i] = x_.pos[i];
-    v[i] = x_.vel[i];
-    S[i] = trig_.s[i];
-    C[i] = trig_.c[i];
-  }
-  for (int i = 0; i < 4; ++i) w[i] = x_.rotor[i];
+  // State in pairs. E = (phi, theta), Z = (psi, r), R = (p, q) [Euler rates], P = (x, y),
+  // Y = (z, vz), V = (vx, vy); the derivative of Z is (r, r'), of Y (vz, vz').
+  v2 E = load2(x_.euler.data()), Z = {x_.euler[2], x_.rate[2]}, R = load2(x_.rate.data());
+  v2 P = load2(x_.pos.data()), Y = {x_.pos[2], x_.vel[2]}, V = load2(x_.vel.data());
+  v2 W01 = load2(x_.rotor.data()), W23 = load2(x_.rotor.data() + 2);
+  v2 S = load2(trig_.s), C = load2(trig_.c), T = {trig_.c[2], trig_.s[2]};
 
   for (int j = 0; j < n; ++j, grid += 2) {
     if (steps_since_sync_ >= kTrigResyncSteps) {
-      for (int i = 0; i < 3; ++i) {
-        S[i] = std::sin(e[i]);
-        C[i] = std::cos(e[i]);
-      }
+      S = v2{std::sin(E[0]), std::sin(E[1])};
+      C = v2{std::cos(E[0]), std::cos(E[1])};
+      T = v2{std::cos(Z[0]), std::sin(Z[0])};
       steps_since_sync_ = 0;
     }
     ++steps_since_sync_;
-    double kr1[3], kv1[3], kr2[3], kv2[3], kr3[3], kv3[3], kr4[3], kv4[3];
-    double r2[3], v2[3], r3[3], v3[3], r4[3], v4[3];
-    double ws[4], s[3], c[3];
-    double ew[4];
-    for (int i = 0; i < 4; ++i) ew[i] = kLag ? w[i] - wc[i] : 0.0;
+    const v2 EW01 = kLag ? W01 - WC01 : v2{0, 0}, EW23 = kLag ? W23 - WC23 : v2{0, 0};
+    v2 KR1, KR2, KR3, KR4, KV1, KV2, KV3, KV4, s, c, t;
+    double kr1, kr2, kr3, kr4, kv1, kv2, kv3, kv4;
     // Stage 1: the step's start.
-    deriv(r, v, w, S, C, grid[0], kr1, kv1);
-    for (int i = 0; i < 3; ++i) last_accel_[i] = kv1[i];
+    deriv(R, Z[1], V, Y[1], W01, W23, S, C, T, grid[0], KR1, kr1, KV1, kv1);
+    last_accel_ = {KV1[0], KV1[1], kv1};
+    const v2 ZD1 = {Z[1], kr1}, YD1 = {Y[1], kv1};
     // Stage 2: x + h/2 k1 (the angles' derivative is the Euler rate itself).
-    for (int i = 0; i < 3; ++i) {
-      r2[i] = r[i] + hh * kr1[i];
-      v2[i] = v[i] + hh * kv1[i];
-      rotate(S[i], C[i], hh * r[i], s[i], c[i]);
-    }
-    for (int i = 0; i < 4; ++i) ws[i] = kLag ? wc[i] + g2 * ew[i] : w[i];
-    deriv(r2, v2, ws, s, c, grid[1], kr2, kv2);
-    // Stage 3: x + h/2 k2.
-    for (int i = 0; i < 3; ++i) {
-      r3[i] = r[i] + hh * kr2[i];
-      v3[i] = v[i] + hh * kv2[i];
-      rotate(S[i], C[i], hh * r2[i], s[i], c[i]);
-    }
-    for (int i = 0; i < 4; ++i) ws[i] = kLag ? wc[i] + g3 * ew[i] : w[i];
-    deriv(r3, v3, ws, s, c, grid[1], kr3, kv3);
-    // Stage 4: x + h k3.
-    for (int i = 0; i < 3; ++i) {
-      r4[i] = r[i] + h * kr3[i];
-      v4[i] = v[i] + h * kv3[i];
-      rotate(S[i], C[i], h * r3[i], s[i], c[i]);
-    }
-    for (int i = 0; i < 4; ++i) ws[i] = kLag ? wc[i] + g4 * ew[i] : w[i];
-    deriv(r4, v4, ws, s, c, grid[2], kr4, kv4);
-    // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
-    for (int i = 0; i < 3; ++i) {
-      const double en = e[i] + h6 * (r[i] + 2.0 * r2[i] + 2.0 * r3[i] + r4[i]);
-      p[i] = p[i] + h6 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
-      r[i] = r[i] + h6 * (kr1[i] + 2.0 * kr2[i] + 2.0 * kr3[i] + kr4[i]);
-      v[i] = v[i] + h6 * (kv1[i] + 2.0 * kv2[i] + 2.0 * kv3[i] + kv4[i]);
-      rotate(S[i], C[i], en - e[i], S[i], C[i]);
-      e[i] = en;
-    }
+    const v2 R2 = R + HH * KR1, V2 = V + HH * KV1;
+    const v2 Z2 = Z + HH * ZD1, Y2 = Y + HH * YD1;
+    // sin/cos at the stage as RK4 stage values of the carried states: (S, C)' = (C, -S) * rate.
+    const v2 KS1 = C * R, KC1 = S * -R, KT1 = swp(T) * v2{-Z[1], Z[1]};
+    s = S + HH * KS1;
+    c = C + HH * KC1;
+    t = T + HH * KT1;
     if constexpr (kLag)
-      for (int i = 0; i < 4; ++i) w[i] = wc[i] + gr * ew[i];
+      deriv(R2, Z2[1], V2, Y2[1], WC01 + bc(g2) * EW01, WC23 + bc(g2) * EW23, s, c, t, grid[1], KR2, kr2, KV2, kv2);
+    else
+      deriv(R2, Z2[1], V2, Y2[1], W01, W23, s, c, t, grid[1], KR2, kr2, KV2, kv2);
+    const v2 ZD2 = {Z2[1], kr2}, YD2 = {Y2[1], kv2};
+    // Stage 3: x + h/2 k2.
+    const v2 R3 = R + HH * KR2, V3 = V + HH * KV2;
+    const v2 Z3 = Z + HH * ZD2, Y3 = Y + HH * YD2;
+    const v2 KS2 = c * R2, KC2 = s * -R2, KT2 = swp(t) * v2{-Z2[1], Z2[1]};
+    s = S + HH * KS2;
+    c = C + HH * KC2;
+    t = T + HH * KT2;
+    if constexpr (kLag)
+      deriv(R3, Z3[1], V3, Y3[1], WC01 + bc(g3) * EW01, WC23 + bc(g3) * EW23, s, c, t, grid[1], KR3, kr3, KV3, kv3);
+    else
+      deriv(R3, Z3[1], V3, Y3[1], W01, W23, s, c, t, grid[1], KR3, kr3, KV3, kv3);
+    const v2 ZD3 = {Z3[1], kr3}, YD3 = {Y3[1], kv3};
+    // Stage 4: x + h k3.
+    const v2 R4 = R + H * KR3, V4 = V + H * KV3;
+    const v2 Z4 = Z + H * ZD3, Y4 = Y + H * YD3;
+    const v2 KS3 = c * R3, KC3 = s * -R3, KT3 = swp(t) * v2{-Z3[1], Z3[1]};
+    s = S + H * KS3;
+    c = C + H * KC3;
+    t = T + H * KT3;
+    if constexpr (kLag)
+      deriv(R4, Z4[1], V4, Y4[1], WC01 + bc(g4) * EW01, WC23 + bc(g4) * EW23, s, c, t, grid[2], KR4, kr4, KV4, kv4);
+    else
+      deriv(R4, Z4[1], V4, Y4[1], W01, W23, s, c, t, grid[2], KR4, kr4, KV4, kv4);
+    const v2 ZD4 = {Z4[1], kr4}, YD4 = {Y4[1], kv4};
+    // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
+    const v2 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
+    const v2 Zn = Z + H6 * (ZD1 + TWO * ZD2 + TWO * ZD3 + ZD4);
+    P = P + H6 * (V + TWO * V2 + TWO * V3 + V4);
+    Y = Y + H6 * (YD1 + TWO * YD2 + TWO * YD3 + YD4);
+    R = R + H6 * (KR1 + TWO * KR2 + TWO * KR3 + KR4);
+    V = V + H6 * (KV1 + TWO * KV2 + TWO * KV3 + KV4);
+    rotate2(S, C, En - E, S, C);
+    T = rotate1(T, Zn[0] - Z[0]);
+    E = En;
+    Z = Zn;
+    if constexpr (kLag) {
+      W01 = WC01 + bc(gr) * EW01;
+      W23 = WC23 + bc(gr) * EW23;
+    }
   }
 
-  for (int i = 0; i < 3; ++i) {
-    x_.euler[i] = e[i];
-    x_.rate[i] = r[i];
-    x_.pos[i] = p[i];
-    x_.vel[i] = v[i];
-    trig_.s[i] = S[i];
-    trig_.c[i] = C[i];
-  }
-  for (int i = 0; i < 4; ++i) x_.rotor[i] = w[i];
+  x_.euler = {E[0], E[1], Z[0]};
+  x_.rate = {R[0], R[1], Z[1]};
+  x_.pos = {P[0], P[1], Y[0]};
+  x_.vel = {V[0], V[1], Y[1]};
+  x_.rotor = {W01[0], W01[1], W23[0], W23[1]};
+  trig_.s[0] = S[0];
+  trig_.s[1] = S[1];
+  trig_.s[2] = T[1];
+  trig_.c[0] = C[0];
+  trig_.c[1] = C[1];
+  trig_.c[2] = T[0];
   trig_.at = x_.euler;
 }
 
-void Plant::advance(double h, int n, const Disturbance* grid) {
-  const bool rotors = mode_ == ActuatorMode::Rotors;
-  if (rotors && inv_motor_tc_ > 0.0)
+#if QC_PLANT_AVX2
+// The same kernel on four lanes (AVX2, no FMA: the same IEEE operations lane by lane), selected
+// at run time where the CPU has AVX2 (Plant::set_avx2). Lanes: E = (phi, theta, psi, 0),
+// R = (p, q, r, 0) [Euler rates], P = (x, y, z, 0), V = (vx, vy, vz, 0), W = (W1, W2, W3, W4),
+// S = sin(E) with lane 3 = 0, C = cos(E) with lane 3 = 1 (lanes 3 of E, R, P, V, S stay 0 and of C 1).
+namespace {
+using v4 = double __attribute__((vector_size(32)));
+using v4i = long long __attribute__((vector_size(32)));
+#define QC_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
+
+struct Avx2Consts {
+  v4 GA, DR, DV, CU, LO, HI, WC, UC, G;
+};
+
+QC_AVX2_INLINE v4 bc4(double a) { return v4{a, a, a, a}; }
+QC_AVX2_INLINE v4 mask3(v4 a) { return (v4)((v4i)a & v4i{-1, -1, -1, 0}); }
+
+template <bool kRotors>
+QC_AVX2_INLINE void deriv4(const Avx2Consts& k, v4 R, v4 V, v4 W, v4 S, v4 C, const StageDisturbance& d, v4& KR, v4& KV) {
+  v4 U;  // (U1, U2, U3, U4)
+  if constexpr (kRotors) {
+    const v4 Wl = _mm256_min_pd(_mm256_max_pd(W, k.LO), k.HI);
+    const v4 Q = Wl * Wl;                                               // W_i^2
+    const v4 X = Q + __builtin_shufflevector(Q, Q, 2, 3, 0, 1);         // (W1^2+W3^2, W2^2+W4^2, ..)
+    const v4 A = __builtin_shufflevector(Q, X, 3, 2, 5, 4);             // (W4^2, W3^2, X2, X1)
+    const v4 B = __builtin_shufflevector(Q, X, 1, 0, 4, 5) * v4{1, 1, 1, -1};  // (W2^2, W1^2, X1, -X2)
+    U = k.CU * (A - B);
+  } else {
+    U = k.UC;
+  }
+  const v4 Dr = _mm256_load_pd(d.rot), Dt = _mm256_load_pd(d.trans);
+  // (a1 q r, a3 p r, a5 p q) - (a2 p, a4 q, a6 r) + U + d; lane 3 cleared (it holds U4).
+  KR = mask3(k.GA * __builtin_shufflevector(R, R, 1, 0, 0, 3) * __builtin_shufflevector(R, R, 2, 2, 1, 3) -
+             k.DR * R + U + Dr);
+  // Third column of Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct, 0).
+  const v4 X1 = __builtin_shufflevector(S, C, 1, 1, 5, 3);  // (st, st, ct, 0)
+  const v4 X2 = __builtin_shufflevector(C, S, 2, 6, 3, 3);  // (cp, sp, 1, 1)
+  const v4 X3 = __builtin_shufflevector(S, C, 2, 6, 3, 3);  // (sp, cp, 0, 0)
+  const v4 Bz = bc4(C[0]) * X1 * X2 + (bc4(S[0]) * v4{1, -1, 0, 0}) * X3;
+  KV = Bz * __builtin_shufflevector(U, U, 3, 3, 3, 3) - k.G - k.DV * V + Dt;
+}
+
+QC_AVX2_INLINE void rotate4(v4& S, v4& C, v4 D) {
+  v4 sd, cd;
+  const v4 ad = (v4)((v4i)D & v4i{0x7fffffffffffffff, 0x7fffffffffffffff, 0x7fffffffffffffff, 0x7fffffffffffffff});
+  if (_mm256_movemask_pd(_mm256_cmp_pd(ad, bc4(kSmall), _CMP_NLE_UQ)) == 0) {
+    const v4 D2 = D * D;
+    sd = D - D * D2 * bc4(1.0 / 6.0);
+    cd = bc4(1.0) - D2 * (bc4(0.5) - D2 * bc4(1.0 / 24.0));
+  } else {
+    double sv[4], cv[4];
+    for (int i = 0; i < 4; ++i) sincos_increment(D[i], sv[i], cv[i]);
+    sd = v4{sv[0], sv[1], sv[2], sv[3]};
+    cd = v4{cv[0], cv[1], cv[2], cv[3]};
+  }
+  const v4 So = S * cd + C * sd;
+  C = C * cd - S * sd;
+  S = So;
+}
+}  // namespace
+
+template <bool kLag, bool kRotors>
+__attribute__((target("avx2"))) void Plant::advance_avx2(double h, int n, const StageDisturbance* grid) {
+  if (!trig_valid()) resync_trig();
+  const double hh = 0.5 * h, h6 = h / 6.0;
+  const v4 HH = bc4(hh), H = bc4(h), H6 = bc4(h6), TWO = bc4(2.0);
+  Avx2Consts k;
+  k.GA = v4{gyro_[0], gyro_[1], gyro_[2], 0};
+  k.DR = v4{damp_rate_[0], damp_rate_[1], damp_rate_[2], 0};
+  k.DV = v4{damp_vel_[0], damp_vel_[1], damp_vel_[2], 0};
+  k.CU = v4{u_roll_, u_pitch_, u_yaw_, u_thrust_};
+  double lo[4], hi[4];
+  for (int i = 0; i < 4; ++i) {
+    lo[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_min;
+    hi[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_max;
+  }
+  k.LO = v4{lo[0], lo[1], lo[2], lo[3]};
+  k.HI = v4{hi[0], hi[1], hi[2], hi[3]};
+  k.WC = v4{rotor_cmd_[0], rotor_cmd_[1], rotor_cmd_[2], rotor_cmd_[3]};
+  k.UC = v4{u_cmd_[0], u_cmd_[1], u_cmd_[2], u_cmd_[3]};
+  k.G = v4{0, 0, af_.gravity, 0};
+  double g2 = 1, g3 = 1, g4 = 1, gr = 1;
+  if constexpr (kLag) {
+    const double k1 = -inv_motor_tc_;
+    g2 = 1.0 + hh * k1;
+    const double k2 = -inv_motor_tc_ * g2;
+    g3 = 1.0 + hh * k2;
+    const double k3 = -inv_motor_tc_ * g3;
+    g4 = 1.0 + h * k3;
+    const double k4 = -inv_motor_tc_ * g4;
+    gr = 1.0 + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  const v4 G2 = bc4(g2), G3 = bc4(g3), G4 = bc4(g4), GR = bc4(gr);
+
+  v4 E = {x_.euler[0], x_.euler[1], x_.euler[2], 0}, R = {x_.rate[0], x_.rate[1], x_.rate[2], 0};
+  v4 P = {x_.pos[0], x_.pos[1], x_.pos[2], 0}, V = {x_.vel[0], x_.vel[1], x_.vel[2], 0};
+  v4 W = {x_.rotor[0], x_.rotor[1], x_.rotor[2], x_.rotor[3]};
+  v4 S = {trig_.s[0], trig_.s[1], trig_.s[2], 0}, C = {trig_.c[0], trig_.c[1], trig_.c[2], 1};
+
+  for (int j = 0; j < n; ++j, grid += 2) {
+    if (steps_since_sync_ >= kTrigResyncSteps) {
+      S = v4{std::sin(E[0]), std::sin(E[1]), std::sin(E[2]), 0};
+      C = v4{std::cos(E[0]), std::cos(E[1]), std::cos(E[2]), 1};
+      steps_since_sync_ = 0;
+    }
+    ++steps_since_sync_;
+    const v4 EW = kLag ? W - k.WC : v4{0, 0, 0, 0};
+    v4 KR1, KR2, KR3, KR4, KV1, KV2, KV3, KV4;
+    // Stage 1: the step's start.
+    deriv4<kRotors>(k, R, V, W, S, C, grid[0], KR1, KV1);
+    last_accel_ = {KV1[0], KV1[1], KV1[2]};
+    // Stage 2: x + h/2 k1; sin/cos as RK4 stage values of the carried states, (S, C)' = (C, -S) R.
+    const v4 R2 = R + HH * KR1, V2 = V + HH * KV1;
+    const v4 S2 = S + HH * (C * R), C2 = C + HH * (S * -R);
+    deriv4<kRotors>(k, R2, V2, kLag ? k.WC + G2 * EW : W, S2, C2, grid[1], KR2, KV2);
+    // Stage 3: x + h/2 k2.
+    const v4 R3 = R + HH * KR2, V3 = V + HH * KV2;
+    const v4 S3 = S + HH * (C2 * R2), C3 = C + HH * (S2 * -R2);
+    deriv4<kRotors>(k, R3, V3, kLag ? k.WC + G3 * EW : W, S3, C3, grid[1], KR3, KV3);
+    // Stage 4: x + h k3.
+    const v4 R4 = R + H * KR3, V4 = V + H * KV3;
+    const v4 S4 = S + H * (C3 * R3), C4 = C + H * (S3 * -R3);
+    deriv4<kRotors>(k, R4, V4, kLag ? k.WC + G4 * EW : W, S4, C4, grid[2], KR4, KV4);
+    // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
+    const v4 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
+    P = P + H6 * (V + TWO * V2 + TWO * V3 + V4);
+    R = R + H6 * (KR1 + TWO * KR2 + TWO * KR3 + KR4);
+    V = V + H6 * (KV1 + TWO * KV2 + TWO * KV3 + KV4);
+    rotate4(S, C, En - E);
+    E = En;
+    if constexpr (kLag) W = k.WC + GR * EW;
+  }
+
+  x_.euler = {E[0], E[1], E[2]};
+  x_.rate = {R[0], R[1], R[2]};
+  x_.pos = {P[0], P[1], P[2]};
+  x_.vel = {V[0], V[1], V[2]};
+  x_.rotor = {W[0], W[1], W[2], W[3]};
+  for (int i = 0; i < 3; ++i) {
+    trig_.s[i] = S[i];
+    trig_.c[i] = C[i];
+  }
+  trig_.at = x_.euler;
+}
+#endif  // QC_PLANT_AVX2
+
+void Plant::advance(double h, int n, const StageDisturbance* grid) {
+  const bool rotors = mode_ == ActuatorMode::Rotors, lag = rotors && inv_motor_tc_ > 0.0;
+#if QC_PLANT_AVX2
+  if (avx2_) {
+    if (lag)
+      advance_avx2<true, true>(h, n, grid);
+    else if (rotors)
+      advance_avx2<false, true>(h, n, grid);
+    else
+      advance_avx2<false, false>(h, n, grid);
+    return;
+  }
+#endif
+  if (lag)
     advance_impl<true, true>(h, n, grid);
   else if (rotors)
     advance_impl<false, true>(h, n, grid);
   else
     advance_impl<false, false>(h, n, grid);
+}
+
+bool Plant::set_avx2(bool on) {
+#if QC_PLANT_AVX2
+  avx2_ = on && __builtin_cpu_supports("avx2");
+#else
+  (void)on;
+#endif
+  return avx2_;
 }
 
 }  // namespace qc::sim

@@ -66,9 +66,14 @@ constexpr double kOmega[3] = {1.0, 0.1, 0.5};  // the frequencies of paper(): si
 
 DisturbanceGrid::DisturbanceGrid(const DisturbanceModel& model, double h, int n)
     : model_(model), h_(h), n_(n), d_(static_cast<std::size_t>(2 * n + 1)) {
+  const std::size_t count = d_.size();
   for (int i = 0; i < 3; ++i) {
-    rs_[i] = std::sin(kOmega[i] * (0.5 * h));
-    rc_[i] = std::cos(kOmega[i] * (0.5 * h));
+    rs_[i].resize(count);
+    rc_[i].resize(count);
+    for (std::size_t m = 0; m < count; ++m) {
+      rs_[i][m] = std::sin(kOmega[i] * (double(m) * 0.5 * h));
+      rc_[i][m] = std::cos(kOmega[i] * (double(m) * 0.5 * h));
+    }
   }
 }
 
@@ -82,34 +87,48 @@ void DisturbanceGrid::sync(double t) {
   fills_since_sync_ = 0;
 }
 
-const Disturbance* DisturbanceGrid::fill(double t) {
+const StageDisturbance* DisturbanceGrid::fill(double t) {
   const ScenarioSpec& spec = model_.spec();
-  if (spec.paper_disturbance && (fills_since_sync_ >= kResyncFills || !(std::fabs(t - next_t_) <= 1e-6 * h_))) sync(t);
-  ++fills_since_sync_;
-  const double scale = spec.disturbance_scale;
-  const bool random = model_.has_random();
-  for (int m = 0; m <= 2 * n_; ++m) {
-    Disturbance d{};
-    if (spec.paper_disturbance) {
-      if (m > 0)
-        for (int i = 0; i < 3; ++i) {
-          const double s = ps_[i] * rc_[i] + pc_[i] * rs_[i];
-          pc_[i] = pc_[i] * rc_[i] - ps_[i] * rs_[i];
-          ps_[i] = s;
-        }
-      const double slow = ps_[1], half = 1.5 + 1.5 * ps_[2];
-      d = {2.5 * ps_[0], slow, slow, half, half, 1.5};
+  const auto count = static_cast<std::size_t>(2 * n_ + 1);
+  if (spec.paper_disturbance) {
+    if (fills_since_sync_ >= kResyncFills || !(std::fabs(t - next_t_) <= 1e-6 * h_)) sync(t);
+    ++fills_since_sync_;
+    // sin(w (t + m h/2)) = sin(w t) cos(w m h/2) + cos(w t) sin(w m h/2).
+    const double s0 = ps_[0], c0 = pc_[0], s1 = ps_[1], c1 = pc_[1], s2 = ps_[2], c2 = pc_[2];
+    for (std::size_t m = 0; m < count; ++m) {
+      const double sin_t = s0 * rc_[0][m] + c0 * rs_[0][m];
+      const double slow = s1 * rc_[1][m] + c1 * rs_[1][m];
+      const double half = 1.5 + 1.5 * (s2 * rc_[2][m] + c2 * rs_[2][m]);
+      d_[m] = {{2.5 * sin_t, slow, slow, 0.0}, {half, half, 1.5, 0.0}};
     }
-    if (random) {
+    // The phasors at the last sample: the next call's start.
+    const std::size_t e = count - 1;
+    for (int i = 0; i < 3; ++i) {
+      const double s = ps_[i] * rc_[i][e] + pc_[i] * rs_[i][e];
+      pc_[i] = pc_[i] * rc_[i][e] - ps_[i] * rs_[i][e];
+      ps_[i] = s;
+    }
+  } else {
+    for (auto& d : d_) d = StageDisturbance{};
+  }
+  if (model_.has_random())
+    for (std::size_t m = 0; m < count; ++m) {
       // m = 0: t; m = 2j + 1: t + j h + h/2; m = 2j + 2: t + j h + h (as in the reference step).
-      const int j = (m - 1) / 2;
+      const int j = (int(m) - 1) / 2;
       const double tau = m == 0 ? t : (m % 2 ? (t + j * h_) + 0.5 * h_ : (t + j * h_) + h_);
       const Disturbance& r = model_.random_at(tau);
-      for (int i = 0; i < 6; ++i) d[i] += r[i];
+      for (int i = 0; i < 3; ++i) {
+        d_[m].rot[i] += r[i];
+        d_[m].trans[i] += r[i + 3];
+      }
     }
-    for (double& v : d) v *= scale;
-    d_[static_cast<std::size_t>(m)] = d;
-  }
+  const double scale = spec.disturbance_scale;
+  if (scale != 1.0)  // (x * 1 is x: skipping it changes nothing)
+    for (auto& d : d_)
+      for (int i = 0; i < 3; ++i) {
+        d.rot[i] *= scale;
+        d.trans[i] *= scale;
+      }
   next_t_ = t + n_ * h_;
   return d_.data();
 }

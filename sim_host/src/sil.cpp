@@ -131,8 +131,8 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     const hal::TelemetryRecord& rec = hal.last_telemetry();
     const PlantState& x = plant.state();
     // The disturbance at this period's RK4 stage times; [0] is d(t).
-    const Disturbance* dg = cfg.reference_plant ? nullptr : grid.fill(t);
-    const Disturbance d = dg ? dg[0] : dist(t);
+    const StageDisturbance* dg = cfg.reference_plant ? nullptr : grid.fill(t);
+    const Disturbance d = dg ? disturbance_of(dg[0]) : dist(t);
 
     std::array<double, 3> ep, ea;
     for (int i = 0; i < 3; ++i) {

@@ -70,53 +70,84 @@ PlantState random_state(std::mt19937_64& rng, double rate_scale, double hover) {
 }
 }  // namespace
 
-// One step from random states, every actuator mode, rates from 1 to 1000 rad/s (all three
-// branches of the small-angle series and libm), a faulted rotor. Measured max differences
-// (printed): ~1e-15 relative. Tolerance 1e-12 (relative to max(1, |x|)): ~1000x the measured.
+// One step from random states, every actuator mode, Euler rates up to 1, 30 and 1000 rad/s (all
+// branches of the small-increment series and libm), a faulted rotor; both kernels (AVX2 where
+// the CPU has it, SSE2). advance() takes the stage values of sin/cos from the RK4 stages of the
+// carried (sin, cos) states, the reference from libm at the stage angles: two RK4 schemes for
+// the same ODE, apart by O((h r)^5) per step. Measured (printed): ~2e-14 up to 30 rad/s
+// (rounding; h r <= 3e-3), 1.4e-9 at 1000 rad/s (h r = 0.1: (h r)^5 / 5! = 8e-8 is the size of
+// RK4's own truncation there, the reference is no closer to the exact solution). Tolerances:
+// 1e-12 (relative to max(1, |x|)) up to 30 rad/s, ~50x the measured; 1e-7 at 1000 rad/s.
 TEST(PlantReference, OneStepAgreesWithReference) {
   const qc::Airframe<double> af = qc::luukkonen_airframe<double>();
   const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const bool avx2 : {true, false})
+    for (const double rate_scale : {1.0, 30.0, 1000.0}) {
+      double worst = 0;
+      for (const ActuatorMode mode : {ActuatorMode::Rotors, ActuatorMode::Ideal})
+        for (int fault = -1; fault < 4; ++fault)
+          for (int trial = 0; trial < 40; ++trial) {
+            Plant a(af, mode), b(af, mode);
+            const bool used = a.set_avx2(avx2);
+            if (avx2 && !used) GTEST_SKIP() << "no AVX2 on this CPU";
+            a.mutable_state() = b.mutable_state() = random_state(rng, rate_scale, hover);
+            const std::array<double, 4> uc = {20 * u(rng), 20 * u(rng), 5 * u(rng), 10 + 5 * u(rng)};
+            const std::array<double, 4> wc = {hover * (1 + u(rng)), hover * (1 + u(rng)), hover * (1 + u(rng)),
+                                              hover * (1 + u(rng))};
+            a.set_command(uc, wc);
+            b.set_command(uc, wc);
+            if (fault >= 0) {
+              a.set_rotor_fault(fault, 300.0);
+              b.set_rotor_fault(fault, 300.0);
+            }
+            const double t = 100 * (1 + u(rng));
+            const auto d = [](double tau) { return qc::sim::DisturbanceModel::paper(tau); };
+            a.step(t, 1e-4, d);
+            b.step_reference(t, 1e-4, d);
+            const PlantState& xa = a.state();
+            const PlantState& xb = b.state();
+            const auto rel = [](double p, double q) { return std::fabs(p - q) / std::fmax(1.0, std::fabs(q)); };
+            for (int i = 0; i < 3; ++i)
+              worst = std::fmax(worst, std::fmax(std::fmax(rel(xa.euler[i], xb.euler[i]), rel(xa.rate[i], xb.rate[i])),
+                                                 std::fmax(rel(xa.pos[i], xb.pos[i]), rel(xa.vel[i], xb.vel[i]))));
+            for (int i = 0; i < 4; ++i) worst = std::fmax(worst, rel(xa.rotor[i], xb.rotor[i]));
+            // The sensor outputs use the carried sin/cos.
+            const auto pa = a.body_rates(), pb = b.body_rates();
+            const auto fa = a.specific_force(), fb = b.specific_force();
+            for (int i = 0; i < 3; ++i) worst = std::fmax(worst, std::fmax(rel(pa[i], pb[i]), rel(fa[i], fb[i])));
+          }
+      std::printf("one RK4 step (%s), rates up to %.0f rad/s: max relative difference %.3g\n", avx2 ? "AVX2" : "SSE2",
+                  rate_scale, worst);
+      EXPECT_LT(worst, rate_scale <= 30 ? 1e-12 : 1e-7);
+    }
+}
+
+// The two kernels against each other over a closed-loop flight: both run the same operations
+// lane by lane except for the order of the sums in U3, U4, so they differ by rounding only.
+TEST(PlantReference, Avx2AndSse2KernelsAgree) {
+  const qc::Airframe<double> af = qc::luukkonen_airframe<double>();
+  const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
+  const qc::sim::DisturbanceModel model(qc::sim::scenario_spec(2), 3.0, 1);
+  Plant a(af, ActuatorMode::Rotors), b(af, ActuatorMode::Rotors);
+  if (!a.set_avx2(true)) GTEST_SKIP() << "no AVX2 on this CPU";
+  b.set_avx2(false);
+  a.mutable_state().rotor = b.mutable_state().rotor = {hover, hover, hover, hover};
+  qc::sim::DisturbanceGrid grid(model, 1e-4, 10);
   double worst = 0;
-  for (const ActuatorMode mode : {ActuatorMode::Rotors, ActuatorMode::Ideal})
-    for (const double rate_scale : {1.0, 30.0, 1000.0})
-      for (int fault = -1; fault < 4; ++fault)
-        for (int trial = 0; trial < 40; ++trial) {
-          Plant a(af, mode), b(af, mode);
-          a.mutable_state() = b.mutable_state() = random_state(rng, rate_scale, hover);
-          const std::array<double, 4> uc = {20 * u(rng), 20 * u(rng), 5 * u(rng), 10 + 5 * u(rng)};
-          const std::array<double, 4> wc = {hover * (1 + u(rng)), hover * (1 + u(rng)), hover * (1 + u(rng)), hover * (1 + u(rng))};
-          a.set_command(uc, wc);
-          b.set_command(uc, wc);
-          if (fault >= 0) {
-            a.set_rotor_fault(fault, 300.0);
-            b.set_rotor_fault(fault, 300.0);
-          }
-          const double t = 100 * (1 + u(rng));
-          const auto d = [](double tau) { return qc::sim::DisturbanceModel::paper(tau); };
-          a.step(t, 1e-4, d);
-          b.step_reference(t, 1e-4, d);
-          const PlantState& xa = a.state();
-          const PlantState& xb = b.state();
-          for (int i = 0; i < 3; ++i) {
-            worst = std::fmax(worst, std::fabs(xa.euler[i] - xb.euler[i]) / std::fmax(1.0, std::fabs(xb.euler[i])));
-            worst = std::fmax(worst, std::fabs(xa.rate[i] - xb.rate[i]) / std::fmax(1.0, std::fabs(xb.rate[i])));
-            worst = std::fmax(worst, std::fabs(xa.pos[i] - xb.pos[i]) / std::fmax(1.0, std::fabs(xb.pos[i])));
-            worst = std::fmax(worst, std::fabs(xa.vel[i] - xb.vel[i]) / std::fmax(1.0, std::fabs(xb.vel[i])));
-          }
-          for (int i = 0; i < 4; ++i)
-            worst = std::fmax(worst, std::fabs(xa.rotor[i] - xb.rotor[i]) / std::fmax(1.0, std::fabs(xb.rotor[i])));
-          // The sensor outputs use the carried sin/cos.
-          const auto pa = a.body_rates(), pb = b.body_rates();
-          const auto fa = a.specific_force(), fb = b.specific_force();
-          for (int i = 0; i < 3; ++i) {
-            worst = std::fmax(worst, std::fabs(pa[i] - pb[i]) / std::fmax(1.0, std::fabs(pb[i])));
-            worst = std::fmax(worst, std::fabs(fa[i] - fb[i]) / std::fmax(1.0, std::fabs(fb[i])));
-          }
-        }
-  std::printf("one RK4 step, advance vs reference: max relative difference %.3g\n", worst);
-  EXPECT_LT(worst, 1e-12);
+  for (int k = 0; k < 2000; ++k) {
+    const double t = double(k) * 1e-3, s = 30.0 * std::sin(3.0 * t);
+    const std::array<double, 4> wc = {hover + s, hover - 0.5 * s, hover + 0.8 * s, hover - s};
+    a.set_command({}, wc);
+    b.set_command({}, wc);
+    const qc::sim::StageDisturbance* g = grid.fill(t);
+    a.advance(1e-4, 10, g);
+    b.advance(1e-4, 10, g);
+    worst = std::fmax(worst, max_state_diff(a.state(), b.state()));
+  }
+  std::printf("AVX2 vs SSE2 kernel, 2 s open loop: max state difference %.3g\n", worst);
+  EXPECT_LT(worst, 1e-9);
 }
 
 // The disturbance table against the model evaluated at the reference's stage times, over 30 s of
@@ -133,11 +164,13 @@ TEST(PlantReference, DisturbanceGridAgreesWithModel) {
       double worst = 0;
       for (int k = 0; k < 30000; ++k) {
         const double t = double(k) * period;
-        const Disturbance* g = grid.fill(t);
+        const qc::sim::StageDisturbance* g = grid.fill(t);
         for (int j = 0; j < n; ++j) {
           const Disturbance ref[3] = {model(t + j * h), model(t + j * h + 0.5 * h), model(t + j * h + h)};
-          for (int s = 0; s < 3; ++s)
-            for (int i = 0; i < 6; ++i) worst = std::fmax(worst, std::fabs(g[2 * j + s][i] - ref[s][i]));
+          for (int s = 0; s < 3; ++s) {
+            const Disturbance gs = qc::sim::disturbance_of(g[2 * j + s]);
+            for (int i = 0; i < 6; ++i) worst = std::fmax(worst, std::fabs(gs[i] - ref[s][i]));
+          }
         }
       }
       std::printf("scenario %d x%.0f: grid vs model max difference %.3g\n", scen, scale, worst);
@@ -149,10 +182,12 @@ TEST(PlantReference, DisturbanceGridAgreesWithModel) {
 // differences of single steps stay at rounding level over 20,000 steps. Measured (printed):
 // ~1e-13 m. Tolerance 1e-9 (position, angle, rates, velocity), 1e-9 rad/s rotor speeds.
 TEST(PlantReference, OpenLoopTrajectoryAgreesWithReference) {
+  for (const bool avx2 : {true, false}) {
   const qc::Airframe<double> af = qc::luukkonen_airframe<double>();
   const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
   const qc::sim::DisturbanceModel model(qc::sim::scenario_spec(2), 3.0, 1);
   Plant a(af, ActuatorMode::Rotors), b(af, ActuatorMode::Rotors);
+  if (a.set_avx2(avx2) != avx2) continue;  // no AVX2 on this CPU
   a.mutable_state().rotor = b.mutable_state().rotor = {hover, hover, hover, hover};
   const int n = 10;
   const double period = 1e-3, h = period / n;
@@ -170,10 +205,11 @@ TEST(PlantReference, OpenLoopTrajectoryAgreesWithReference) {
     worst = std::fmax(worst, max_state_diff(a.state(), b.state(), &r));
     worst_rotor = std::fmax(worst_rotor, r);
   }
-  std::printf("open loop 2 s: max state difference %.3g, rotor %.3g rad/s; final |psi| %.3g\n", worst,
-              worst_rotor, std::fabs(b.state().euler[2]));
+  std::printf("open loop 2 s (%s): max state difference %.3g, rotor %.3g rad/s; final |psi| %.3g\n",
+              avx2 ? "AVX2" : "SSE2", worst, worst_rotor, std::fabs(b.state().euler[2]));
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(worst_rotor, 1e-9);
+  }
 }
 
 // Closed loop: the whole SIL with both plants. The float core quantises what it reads to float,

@@ -29,6 +29,18 @@ struct PlantState {
 
 using Disturbance = std::array<double, 6>;  // d1..d6 as in Eq.(2): added to the accelerations
 
+// One disturbance sample laid out for Plant::advance: (d1, d2, d3, 0), (d4, d5, d6, 0).
+struct alignas(32) StageDisturbance {
+  double rot[4];
+  double trans[4];
+};
+inline StageDisturbance stage_disturbance(const Disturbance& d) {
+  return {{d[0], d[1], d[2], 0.0}, {d[3], d[4], d[5], 0.0}};
+}
+inline Disturbance disturbance_of(const StageDisturbance& s) {
+  return {s.rot[0], s.rot[1], s.rot[2], s.trans[0], s.trans[1], s.trans[2]};
+}
+
 class Plant {
  public:
   // Steps between two libm evaluations of the carried sin/cos (bounds their rounding drift).
@@ -42,7 +54,10 @@ class Plant {
   template <class DistFn> void step(double t, double h, const DistFn& d);
   // n RK4 steps of length h. grid[m] is the disturbance at t0 + m h/2, m = 0..2n (stage 1 of
   // step j uses grid[2j], stages 2 and 3 grid[2j+1], stage 4 grid[2j+2]).
-  void advance(double h, int n, const Disturbance* grid);
+  void advance(double h, int n, const StageDisturbance* grid);
+  // advance() on four-wide AVX2 vectors where the CPU has them (the default) or on SSE2 pairs;
+  // returns whether AVX2 is used. Both agree with step_reference (tests/sil/test_plant.cpp).
+  bool set_avx2(bool on);
   // The reference formulation of one RK4 step (see the top of this file).
   template <class DistFn> void step_reference(double t, double h, const DistFn& d);
 
@@ -65,7 +80,8 @@ class Plant {
     double s[3], c[3];
     std::array<double, 3> at;
   };
-  template <bool kLag, bool kRotors> void advance_impl(double h, int n, const Disturbance* grid);
+  template <bool kLag, bool kRotors> void advance_impl(double h, int n, const StageDisturbance* grid);
+  template <bool kLag, bool kRotors> void advance_avx2(double h, int n, const StageDisturbance* grid);
   void resync_trig();
   bool trig_valid() const { return trig_.at == x_.euler; }
   void current_trig(double s[3], double c[3]) const;  // cache if valid, libm otherwise
@@ -84,12 +100,14 @@ class Plant {
   double inv_motor_tc_ = 0;                      // 1/motor_time_constant (0: no lag)
   Trig trig_{};
   int steps_since_sync_ = kTrigResyncSteps;
+  bool avx2_ = false;
 };
 
 PlantState plant_axpy(const PlantState& x, double h, const PlantState& k);
 
 template <class DistFn> void Plant::step(double t, double h, const DistFn& d) {
-  const Disturbance grid[3] = {d(t), d(t + 0.5 * h), d(t + h)};
+  const StageDisturbance grid[3] = {stage_disturbance(d(t)), stage_disturbance(d(t + 0.5 * h)),
+                                    stage_disturbance(d(t + h))};
   advance(h, 1, grid);
 }
 

@@ -43,8 +43,9 @@ class DisturbanceModel {
 
 // A DisturbanceModel sampled at the RK4 stage times of one control period, for Plant::advance:
 // fill(t) returns d at t + m h/2, m = 0..2n, equal to the model's operator() at those times
-// except for rounding: the three sines of paper() come from phasors rotated by the fixed angles
-// w h/2 (w = 1, 0.1, 0.5), re-taken from libm every kResyncFills calls and whenever t is not the
+// except for rounding: the three sines of paper() (w = 1, 0.1, 0.5) come from sin, cos of w t by
+// angle addition with tabulated sin, cos of w m h/2; sin, cos of w t are carried from one call to
+// the next the same way and re-taken from libm every kResyncFills calls and whenever t is not the
 // previous call's t + n h (to 1e-6 h); the random part is indexed with the same time expressions as
 // the stage times of the reference step (t + j h + h/2, t + j h + h), so no stage can land in a
 // different hold interval.
@@ -52,7 +53,7 @@ class DisturbanceGrid {
  public:
   static constexpr int kResyncFills = 64;
   DisturbanceGrid(const DisturbanceModel& model, double h, int n);
-  const Disturbance* fill(double t);
+  const StageDisturbance* fill(double t);
   int size() const { return 2 * n_ + 1; }
 
  private:
@@ -60,9 +61,9 @@ class DisturbanceGrid {
   const DisturbanceModel& model_;
   double h_;
   int n_;
-  std::vector<Disturbance> d_;
-  double ps_[3] = {0, 0, 0}, pc_[3] = {1, 1, 1};  // sin, cos of w tau at the last sample
-  double rs_[3] = {0, 0, 0}, rc_[3] = {1, 1, 1};  // sin, cos of w h/2
+  std::vector<StageDisturbance> d_;
+  double ps_[3] = {0, 0, 0}, pc_[3] = {1, 1, 1};  // sin, cos of w t at this call's t
+  std::vector<double> rs_[3], rc_[3];              // sin, cos of w m h/2, m = 0..2n (libm)
   double next_t_ = 0;                              // t of a continuing call
   int fills_since_sync_ = kResyncFills;
 };
