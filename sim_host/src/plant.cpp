@@ -197,69 +197,130 @@ PlantState Plant::derivative_reference(const PlantState& x, const Disturbance& d
   return dx;
 }
 
-// The same equations as derivative_reference, evaluated on the stage values of one RK4 step.
-// kRotors: U from the rotor speeds (else the commanded U); kLag: rotor speeds follow the
-// command through the first-order lag (else they are constant over the step).
+// The kernels below evaluate the same equations as derivative_reference on the stage values of
+// one RK4 step.
 //
-// The lag ODE W' = (W_cmd - W)/T_m is linear with W_cmd held over the call, so RK4 applied to it
-// gives, with e = W - W_cmd at the step's start, the stage values W_cmd + g_s e and the new
-// W_cmd + R e, with g_s and R computed below by running the same RK4 stages on e = 1: the same
-// numbers as the per-stage form up to rounding.
-template <bool kLag, bool kRotors> void Plant::advance_impl(double h, int n, const StageDisturbance* grid) {
-  if (!trig_valid()) resync_trig();
-  const double hh = 0.5 * h, h6 = h / 6.0;
+// Rotor speeds and U. The lag ODE W' = (W_cmd - W)/T_m is linear with W_cmd held over the call,
+// so RK4 applied to it gives, with e = W - W_cmd at the call's start, the stage values
+// W_cmd + c e with c = g_s gr^j (stage s of step j) and g_s, gr computed below by running the
+// same RK4 stages on e = 1: the same numbers as the per-stage form up to rounding. Where no
+// rotor reaches a speed limit during the call (both W and W_cmd inside [W_min, W_max]; the
+// stage speeds lie between them because 0 <= c <= 1), U1..U4, linear in the squared speeds, are
+// U = a + c (b + c g) with a, b, g the map of W_cmd^2, 2 W_cmd e and e^2: no per-stage clamp or
+// squares. Otherwise (and for a rotor pinned by a fault, whose speed is constant) the speeds are
+// clamped per stage as in the reference.
+struct Plant::KernelSetup {
+  double h, hh, h6;
+  double g2 = 1, g3 = 1, g4 = 1, gr = 1;  // RK4 of the lag on e = 1 (all 1: speeds constant)
+  bool lag = false;                       // speeds follow the command (Rotors, T_m > 0)
+  bool quad = true;                       // U = a + c (b + c g) at every stage
+  double a[4] = {0, 0, 0, 0}, b[4] = {0, 0, 0, 0}, g[4] = {0, 0, 0, 0};
+  double lo[4], hi[4];  // per-rotor speed bounds; a faulted rotor is pinned at its fault speed
+};
+
+namespace {
+// U1..U4 from the squared rotor speeds q (the same operations, lane by lane, as the kernels).
+void u_of_squares(const double q[4], const double cu[4], double out[4]) {
+  const double x0 = q[0] + q[2], x1 = q[1] + q[3];
+  out[0] = cu[0] * (q[3] - q[1]);
+  out[1] = cu[1] * (q[2] - q[0]);
+  out[2] = cu[2] * (x1 - x0);
+  out[3] = cu[3] * (x0 - -x1);
+}
+}  // namespace
+
+Plant::KernelSetup Plant::kernel_setup(double h) const {
+  KernelSetup k;
+  k.h = h;
+  k.hh = 0.5 * h;
+  k.h6 = h / 6.0;
+  for (int i = 0; i < 4; ++i) {
+    k.lo[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_min;
+    k.hi[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_max;
+  }
+  const double cu[4] = {u_roll_, u_pitch_, u_yaw_, u_thrust_};
+  if (mode_ == ActuatorMode::Ideal) {  // U as commanded; rotor speeds frozen (as the reference)
+    for (int i = 0; i < 4; ++i) k.a[i] = u_cmd_[i];
+    return k;
+  }
+  k.lag = inv_motor_tc_ > 0.0;
+  if (!k.lag) {  // speeds constant over the call (they follow the command at once)
+    double q[4];
+    for (int i = 0; i < 4; ++i) {
+      const double w = std::min(std::max(x_.rotor[i], k.lo[i]), k.hi[i]);
+      q[i] = w * w;
+    }
+    u_of_squares(q, cu, k.a);
+    return k;
+  }
+  const double k1 = -inv_motor_tc_;
+  k.g2 = 1.0 + k.hh * k1;
+  const double k2 = -inv_motor_tc_ * k.g2;
+  k.g3 = 1.0 + k.hh * k2;
+  const double k3 = -inv_motor_tc_ * k.g3;
+  k.g4 = 1.0 + h * k3;
+  const double k4 = -inv_motor_tc_ * k.g4;
+  k.gr = 1.0 + k.h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  k.quad = k.g2 >= 0 && k.g2 <= 1 && k.g3 >= 0 && k.g3 <= 1 && k.g4 >= 0 && k.g4 <= 1 && k.gr >= 0 && k.gr <= 1;
+  double q[4], p[4], r[4];
+  for (int i = 0; i < 4; ++i) {
+    double c = rotor_cmd_[i], e = x_.rotor[i] - rotor_cmd_[i];
+    if (i == fault_rotor_) {
+      c = fault_speed_;
+      e = 0.0;
+    } else if (!(std::min(c, x_.rotor[i]) >= k.lo[i] && std::max(c, x_.rotor[i]) <= k.hi[i])) {
+      k.quad = false;
+    }
+    q[i] = c * c;
+    p[i] = 2.0 * c * e;
+    r[i] = e * e;
+  }
+  if (k.quad) {
+    u_of_squares(q, cu, k.a);
+    u_of_squares(p, cu, k.b);
+    u_of_squares(r, cu, k.g);
+  }
+  return k;
+}
+
+// SSE2 kernel: pairs (phi, theta), (psi, r), (p, q), (x, y), (z, vz), (vx, vy), (W1, W2), (W3, W4).
+template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, const StageDisturbance* grid) {
+  const double h = ks.h, hh = ks.hh, h6 = ks.h6;
   const v2 HH = bc(hh), H = bc(h), H6 = bc(h6), TWO = bc(2.0);
   const v2 GA = {gyro_[0], gyro_[1]}, DR = {damp_rate_[0], damp_rate_[1]}, DV = {damp_vel_[0], damp_vel_[1]};
   const double ga2 = gyro_[2], dr2 = damp_rate_[2], dv2 = damp_vel_[2], g = af_.gravity;
-  const v2 CU = {u_roll_, u_pitch_};
-  const double cu_yaw = u_yaw_, cu_thrust = u_thrust_;
-  // Per-rotor speed bounds; a faulted rotor is pinned at its fault speed.
-  double lo[4], hi[4];
-  for (int i = 0; i < 4; ++i) {
-    lo[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_min;
-    hi[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_max;
-  }
-  const v2 LO01 = {lo[0], lo[1]}, LO23 = {lo[2], lo[3]}, HI01 = {hi[0], hi[1]}, HI23 = {hi[2], hi[3]};
+  const v2 CU = {u_roll_, u_pitch_}, CU23 = {u_yaw_, u_thrust_};
+  const v2 LO01 = {ks.lo[0], ks.lo[1]}, LO23 = {ks.lo[2], ks.lo[3]};
+  const v2 HI01 = {ks.hi[0], ks.hi[1]}, HI23 = {ks.hi[2], ks.hi[3]};
   const v2 WC01 = {rotor_cmd_[0], rotor_cmd_[1]}, WC23 = {rotor_cmd_[2], rotor_cmd_[3]};
-  const v2 UC01 = {u_cmd_[0], u_cmd_[1]};
-  const double uc2 = u_cmd_[2], uc3 = u_cmd_[3];
-  double g2 = 1, g3 = 1, g4 = 1, gr = 1;
-  if constexpr (kLag) {
-    const double k1 = -inv_motor_tc_;
-    g2 = 1.0 + hh * k1;
-    const double k2 = -inv_motor_tc_ * g2;
-    g3 = 1.0 + hh * k2;
-    const double k3 = -inv_motor_tc_ * g3;
-    g4 = 1.0 + h * k3;
-    const double k4 = -inv_motor_tc_ * g4;
-    gr = 1.0 + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
+  const v2 A01 = load2(ks.a), A23 = load2(ks.a + 2), B01 = load2(ks.b), B23 = load2(ks.b + 2);
+  const v2 G01 = load2(ks.g), G23 = load2(ks.g + 2);
 
-  // k = f(stage values, sin/cos of the stage angles, d): KR = (p', q') of (p, q) = R, kr2 = r',
-  // KV = (vx', vy'), kvz = vz'.
-  const auto deriv = [&](v2 R, double r2, v2 V, double vz, v2 W01, v2 W23, v2 S, v2 C, v2 T,
+  // U at the stage: from c (kQuad) or from the stage rotor speeds, clamped.
+  const auto u_quad = [&](double cs, v2& U01, v2& U23) __attribute__((always_inline)) {
+    const v2 Cs = bc(cs);
+    U01 = A01 + Cs * (B01 + Cs * G01);
+    U23 = A23 + Cs * (B23 + Cs * G23);
+  };
+  const auto u_clamp = [&](v2 W01, v2 W23, v2& U01, v2& U23) __attribute__((always_inline)) {
+    const v2 A = clamp2(W01, LO01, HI01), B = clamp2(W23, LO23, HI23);
+    const v2 A2 = A * A, B2 = B * B;  // (W1^2, W2^2), (W3^2, W4^2)
+    U01 = CU * swp(B2 - A2);          // l kappa (W4^2 - W2^2)/Ix, l kappa (W3^2 - W1^2)/Iy
+    const v2 X = A2 + B2;             // (W1^2 + W3^2, W2^2 + W4^2)
+    U23 = CU23 * (v2{X[1], X[0]} - v2{X[0], -X[1]});
+  };
+  // k = f(stage values, U, sin/cos of the stage angles, d): KR = (p', q') of R = (p, q),
+  // kr2 = r', KV = (vx', vy'), kvz = vz'.
+  const auto deriv = [&](v2 R, double r2, v2 V, double vz, v2 U01, v2 U23, v2 S, v2 C, v2 T,
                          const StageDisturbance& d, v2& KR, double& kr2, v2& KV,
                          double& kvz) __attribute__((always_inline)) {
-    v2 U01;
-    double u2, u3;
-    if constexpr (kRotors) {
-      const v2 A = clamp2(W01, LO01, HI01), B = clamp2(W23, LO23, HI23);
-      const v2 A2 = A * A, B2 = B * B;  // (W1^2, W2^2), (W3^2, W4^2)
-      U01 = CU * swp(B2 - A2);          // l kappa (W4^2 - W2^2)/Ix, l kappa (W3^2 - W1^2)/Iy
-      const v2 Sm = A2 + B2;            // (W1^2 + W3^2, W2^2 + W4^2)
-      u2 = cu_yaw * (Sm[1] - Sm[0]);
-      u3 = cu_thrust * (Sm[0] + Sm[1]);
-    } else {
-      U01 = UC01;
-      u2 = uc2;
-      u3 = uc3;
-    }
+    const double u2 = U23[0], u3 = U23[1];
     KR = GA * swp(R) * bc(r2) - DR * R + U01 + load2(d.rot);
     kr2 = ga2 * R[0] * R[1] - dr2 * r2 + u2 + d.rot[2];
     const double sf = S[0], st = S[1], cf = C[0], ct = C[1];
     // Third column of R = Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct).
-    const v2 B01 = bc(cf * st) * T + bc(sf) * (swp(T) * v2{1.0, -1.0});
-    KV = B01 * bc(u3) - DV * V + load2(d.trans);
+    const v2 Bz = bc(cf * st) * T + bc(sf) * (swp(T) * v2{1.0, -1.0});
+    KV = Bz * bc(u3) - DV * V + load2(d.trans);
     kvz = cf * ct * u3 - g - dv2 * vz + d.trans[2];
   };
 
@@ -268,59 +329,59 @@ template <bool kLag, bool kRotors> void Plant::advance_impl(double h, int n, con
   v2 E = load2(x_.euler.data()), Z = {x_.euler[2], x_.rate[2]}, R = load2(x_.rate.data());
   v2 P = load2(x_.pos.data()), Y = {x_.pos[2], x_.vel[2]}, V = load2(x_.vel.data());
   v2 W01 = load2(x_.rotor.data()), W23 = load2(x_.rotor.data() + 2);
+  const v2 EW01c = W01 - WC01, EW23c = W23 - WC23;  // e at the call's start (kQuad)
   v2 S = load2(trig_.s), C = load2(trig_.c), T = {trig_.c[2], trig_.s[2]};
+  double cj = 1.0;  // gr^j
+  int since_sync = steps_since_sync_;
 
   for (int j = 0; j < n; ++j, grid += 2) {
-    if (steps_since_sync_ >= kTrigResyncSteps) {
+    if (since_sync >= kTrigResyncSteps) {
       S = v2{std::sin(E[0]), std::sin(E[1])};
       C = v2{std::cos(E[0]), std::cos(E[1])};
       T = v2{std::cos(Z[0]), std::sin(Z[0])};
-      steps_since_sync_ = 0;
+      since_sync = 0;
     }
-    ++steps_since_sync_;
-    const v2 EW01 = kLag ? W01 - WC01 : v2{0, 0}, EW23 = kLag ? W23 - WC23 : v2{0, 0};
+    ++since_sync;
+    const v2 EW01 = W01 - WC01, EW23 = W23 - WC23;
+    v2 U01, U23;
     v2 KR1, KR2, KR3, KR4, KV1, KV2, KV3, KV4, s, c, t;
     double kr1, kr2, kr3, kr4, kv1, kv2, kv3, kv4;
     // Stage 1: the step's start.
-    deriv(R, Z[1], V, Y[1], W01, W23, S, C, T, grid[0], KR1, kr1, KV1, kv1);
-    last_accel_ = {KV1[0], KV1[1], kv1};
+    if constexpr (kQuad) u_quad(cj, U01, U23); else u_clamp(W01, W23, U01, U23);
+    deriv(R, Z[1], V, Y[1], U01, U23, S, C, T, grid[0], KR1, kr1, KV1, kv1);
+    if (j == n - 1) last_accel_ = {KV1[0], KV1[1], kv1};
     const v2 ZD1 = {Z[1], kr1}, YD1 = {Y[1], kv1};
-    // Stage 2: x + h/2 k1 (the angles' derivative is the Euler rate itself).
+    // Stage 2: x + h/2 k1; sin/cos as RK4 stage values of the carried states, (S, C)' = (C, -S) rate.
     const v2 R2 = R + HH * KR1, V2 = V + HH * KV1;
     const v2 Z2 = Z + HH * ZD1, Y2 = Y + HH * YD1;
-    // sin/cos at the stage as RK4 stage values of the carried states: (S, C)' = (C, -S) * rate.
-    const v2 KS1 = C * R, KC1 = S * -R, KT1 = swp(T) * v2{-Z[1], Z[1]};
-    s = S + HH * KS1;
-    c = C + HH * KC1;
-    t = T + HH * KT1;
-    if constexpr (kLag)
-      deriv(R2, Z2[1], V2, Y2[1], WC01 + bc(g2) * EW01, WC23 + bc(g2) * EW23, s, c, t, grid[1], KR2, kr2, KV2, kv2);
-    else
-      deriv(R2, Z2[1], V2, Y2[1], W01, W23, s, c, t, grid[1], KR2, kr2, KV2, kv2);
+    s = S + HH * (C * R);
+    c = C + HH * (S * -R);
+    t = T + HH * (swp(T) * v2{-Z[1], Z[1]});
+    if constexpr (kQuad) u_quad(ks.g2 * cj, U01, U23);
+    else u_clamp(WC01 + bc(ks.g2) * EW01, WC23 + bc(ks.g2) * EW23, U01, U23);
+    deriv(R2, Z2[1], V2, Y2[1], U01, U23, s, c, t, grid[1], KR2, kr2, KV2, kv2);
     const v2 ZD2 = {Z2[1], kr2}, YD2 = {Y2[1], kv2};
     // Stage 3: x + h/2 k2.
     const v2 R3 = R + HH * KR2, V3 = V + HH * KV2;
     const v2 Z3 = Z + HH * ZD2, Y3 = Y + HH * YD2;
-    const v2 KS2 = c * R2, KC2 = s * -R2, KT2 = swp(t) * v2{-Z2[1], Z2[1]};
-    s = S + HH * KS2;
-    c = C + HH * KC2;
-    t = T + HH * KT2;
-    if constexpr (kLag)
-      deriv(R3, Z3[1], V3, Y3[1], WC01 + bc(g3) * EW01, WC23 + bc(g3) * EW23, s, c, t, grid[1], KR3, kr3, KV3, kv3);
-    else
-      deriv(R3, Z3[1], V3, Y3[1], W01, W23, s, c, t, grid[1], KR3, kr3, KV3, kv3);
+    const v2 s2 = s, c2 = c, t2 = t;
+    s = S + HH * (c2 * R2);
+    c = C + HH * (s2 * -R2);
+    t = T + HH * (swp(t2) * v2{-Z2[1], Z2[1]});
+    if constexpr (kQuad) u_quad(ks.g3 * cj, U01, U23);
+    else u_clamp(WC01 + bc(ks.g3) * EW01, WC23 + bc(ks.g3) * EW23, U01, U23);
+    deriv(R3, Z3[1], V3, Y3[1], U01, U23, s, c, t, grid[1], KR3, kr3, KV3, kv3);
     const v2 ZD3 = {Z3[1], kr3}, YD3 = {Y3[1], kv3};
     // Stage 4: x + h k3.
     const v2 R4 = R + H * KR3, V4 = V + H * KV3;
     const v2 Z4 = Z + H * ZD3, Y4 = Y + H * YD3;
-    const v2 KS3 = c * R3, KC3 = s * -R3, KT3 = swp(t) * v2{-Z3[1], Z3[1]};
-    s = S + H * KS3;
-    c = C + H * KC3;
-    t = T + H * KT3;
-    if constexpr (kLag)
-      deriv(R4, Z4[1], V4, Y4[1], WC01 + bc(g4) * EW01, WC23 + bc(g4) * EW23, s, c, t, grid[2], KR4, kr4, KV4, kv4);
-    else
-      deriv(R4, Z4[1], V4, Y4[1], W01, W23, s, c, t, grid[2], KR4, kr4, KV4, kv4);
+    const v2 s3 = s, c3 = c, t3 = t;
+    s = S + H * (c3 * R3);
+    c = C + H * (s3 * -R3);
+    t = T + H * (swp(t3) * v2{-Z3[1], Z3[1]});
+    if constexpr (kQuad) u_quad(ks.g4 * cj, U01, U23);
+    else u_clamp(WC01 + bc(ks.g4) * EW01, WC23 + bc(ks.g4) * EW23, U01, U23);
+    deriv(R4, Z4[1], V4, Y4[1], U01, U23, s, c, t, grid[2], KR4, kr4, KV4, kv4);
     const v2 ZD4 = {Z4[1], kr4}, YD4 = {Y4[1], kv4};
     // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
     const v2 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
@@ -333,12 +394,18 @@ template <bool kLag, bool kRotors> void Plant::advance_impl(double h, int n, con
     T = rotate1(T, Zn[0] - Z[0]);
     E = En;
     Z = Zn;
-    if constexpr (kLag) {
-      W01 = WC01 + bc(gr) * EW01;
-      W23 = WC23 + bc(gr) * EW23;
+    cj *= ks.gr;
+    if (!kQuad && ks.lag) {
+      W01 = WC01 + bc(ks.gr) * EW01;
+      W23 = WC23 + bc(ks.gr) * EW23;
     }
   }
+  if (kQuad && ks.lag) {
+    W01 = WC01 + bc(cj) * EW01c;
+    W23 = WC23 + bc(cj) * EW23c;
+  }
 
+  steps_since_sync_ = since_sync;
   x_.euler = {E[0], E[1], Z[0]};
   x_.rate = {R[0], R[1], Z[1]};
   x_.pos = {P[0], P[1], Y[0]};
@@ -354,35 +421,39 @@ template <bool kLag, bool kRotors> void Plant::advance_impl(double h, int n, con
 }
 
 #if QC_PLANT_AVX2
-// The same kernel on four lanes (AVX2, no FMA: the same IEEE operations lane by lane), selected
-// at run time where the CPU has AVX2 (Plant::set_avx2). Lanes: E = (phi, theta, psi, 0),
-// R = (p, q, r, 0) [Euler rates], P = (x, y, z, 0), V = (vx, vy, vz, 0), W = (W1, W2, W3, W4),
-// S = sin(E) with lane 3 = 0, C = cos(E) with lane 3 = 1 (lanes 3 of E, R, P, V, S stay 0 and of C 1).
+// The same kernel on four lanes (AVX2, no FMA: the same IEEE operations lane by lane as the SSE2
+// kernel, so both give identical results), selected at run time where the CPU has AVX2
+// (Plant::set_avx2). Lanes: E = (phi, theta, psi, 0), R = (p, q, r, 0) [Euler rates],
+// P = (x, y, z, 0), V = (vx, vy, vz, 0), W = (W1, W2, W3, W4), S = sin(E) with lane 3 = 0,
+// C = cos(E) with lane 3 = 1 (lanes 3 of E, R, P, V, S stay 0 and of C 1).
 namespace {
 using v4 = double __attribute__((vector_size(32)));
 using v4i = long long __attribute__((vector_size(32)));
 #define QC_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
 
 struct Avx2Consts {
-  v4 GA, DR, DV, CU, LO, HI, WC, UC, G;
+  v4 GA, DR, DV, CU, LO, HI, G;
 };
 
 QC_AVX2_INLINE v4 bc4(double a) { return v4{a, a, a, a}; }
 QC_AVX2_INLINE v4 mask3(v4 a) { return (v4)((v4i)a & v4i{-1, -1, -1, 0}); }
 
-template <bool kRotors>
-QC_AVX2_INLINE void deriv4(const Avx2Consts& k, v4 R, v4 V, v4 W, v4 S, v4 C, const StageDisturbance& d, v4& KR, v4& KV) {
-  v4 U;  // (U1, U2, U3, U4)
-  if constexpr (kRotors) {
-    const v4 Wl = _mm256_min_pd(_mm256_max_pd(W, k.LO), k.HI);
-    const v4 Q = Wl * Wl;                                               // W_i^2
-    const v4 X = Q + __builtin_shufflevector(Q, Q, 2, 3, 0, 1);         // (W1^2+W3^2, W2^2+W4^2, ..)
-    const v4 A = __builtin_shufflevector(Q, X, 3, 2, 5, 4);             // (W4^2, W3^2, X2, X1)
-    const v4 B = __builtin_shufflevector(Q, X, 1, 0, 4, 5) * v4{1, 1, 1, -1};  // (W2^2, W1^2, X1, -X2)
-    U = k.CU * (A - B);
-  } else {
-    U = k.UC;
-  }
+QC_AVX2_INLINE v4 u_clamp4(const Avx2Consts& k, v4 W) {
+  const v4 Wl = _mm256_min_pd(_mm256_max_pd(W, k.LO), k.HI);
+  const v4 Q = Wl * Wl;                                                      // W_i^2
+  const v4 X = Q + __builtin_shufflevector(Q, Q, 2, 3, 0, 1);                // (W1^2+W3^2, W2^2+W4^2, ..)
+  const v4 A = __builtin_shufflevector(Q, X, 3, 2, 5, 4);                    // (W4^2, W3^2, X2, X1)
+  const v4 B = __builtin_shufflevector(Q, X, 1, 0, 4, 5) * v4{1, 1, 1, -1};  // (W2^2, W1^2, X1, -X2)
+  return k.CU * (A - B);
+}
+
+QC_AVX2_INLINE v4 u_quad4(v4 A, v4 B, v4 G, double cs) {
+  const v4 Cs = bc4(cs);
+  return A + Cs * (B + Cs * G);
+}
+
+QC_AVX2_INLINE void deriv4(const Avx2Consts& k, v4 R, v4 V, v4 U, v4 S, v4 C, const StageDisturbance& d, v4& KR,
+                           v4& KV) {
   const v4 Dr = _mm256_load_pd(d.rot), Dt = _mm256_load_pd(d.trans);
   // (a1 q r, a3 p r, a5 p q) - (a2 p, a4 q, a6 r) + U + d; lane 3 cleared (it holds U4).
   KR = mask3(k.GA * __builtin_shufflevector(R, R, 1, 0, 0, 3) * __builtin_shufflevector(R, R, 2, 2, 1, 3) -
@@ -414,68 +485,54 @@ QC_AVX2_INLINE void rotate4(v4& S, v4& C, v4 D) {
 }
 }  // namespace
 
-template <bool kLag, bool kRotors>
-__attribute__((target("avx2"))) void Plant::advance_avx2(double h, int n, const StageDisturbance* grid) {
-  if (!trig_valid()) resync_trig();
-  const double hh = 0.5 * h, h6 = h / 6.0;
-  const v4 HH = bc4(hh), H = bc4(h), H6 = bc4(h6), TWO = bc4(2.0);
+template <bool kQuad>
+__attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, int n, const StageDisturbance* grid) {
+  const v4 HH = bc4(ks.hh), H = bc4(ks.h), H6 = bc4(ks.h6), TWO = bc4(2.0);
   Avx2Consts k;
   k.GA = v4{gyro_[0], gyro_[1], gyro_[2], 0};
   k.DR = v4{damp_rate_[0], damp_rate_[1], damp_rate_[2], 0};
   k.DV = v4{damp_vel_[0], damp_vel_[1], damp_vel_[2], 0};
   k.CU = v4{u_roll_, u_pitch_, u_yaw_, u_thrust_};
-  double lo[4], hi[4];
-  for (int i = 0; i < 4; ++i) {
-    lo[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_min;
-    hi[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_max;
-  }
-  k.LO = v4{lo[0], lo[1], lo[2], lo[3]};
-  k.HI = v4{hi[0], hi[1], hi[2], hi[3]};
-  k.WC = v4{rotor_cmd_[0], rotor_cmd_[1], rotor_cmd_[2], rotor_cmd_[3]};
-  k.UC = v4{u_cmd_[0], u_cmd_[1], u_cmd_[2], u_cmd_[3]};
+  k.LO = v4{ks.lo[0], ks.lo[1], ks.lo[2], ks.lo[3]};
+  k.HI = v4{ks.hi[0], ks.hi[1], ks.hi[2], ks.hi[3]};
   k.G = v4{0, 0, af_.gravity, 0};
-  double g2 = 1, g3 = 1, g4 = 1, gr = 1;
-  if constexpr (kLag) {
-    const double k1 = -inv_motor_tc_;
-    g2 = 1.0 + hh * k1;
-    const double k2 = -inv_motor_tc_ * g2;
-    g3 = 1.0 + hh * k2;
-    const double k3 = -inv_motor_tc_ * g3;
-    g4 = 1.0 + h * k3;
-    const double k4 = -inv_motor_tc_ * g4;
-    gr = 1.0 + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  const v4 G2 = bc4(g2), G3 = bc4(g3), G4 = bc4(g4), GR = bc4(gr);
+  const v4 WC = {rotor_cmd_[0], rotor_cmd_[1], rotor_cmd_[2], rotor_cmd_[3]};
+  const v4 A = {ks.a[0], ks.a[1], ks.a[2], ks.a[3]}, B = {ks.b[0], ks.b[1], ks.b[2], ks.b[3]};
+  const v4 G = {ks.g[0], ks.g[1], ks.g[2], ks.g[3]};
+#define u_quad(cs) u_quad4(A, B, G, cs)
 
   v4 E = {x_.euler[0], x_.euler[1], x_.euler[2], 0}, R = {x_.rate[0], x_.rate[1], x_.rate[2], 0};
   v4 P = {x_.pos[0], x_.pos[1], x_.pos[2], 0}, V = {x_.vel[0], x_.vel[1], x_.vel[2], 0};
   v4 W = {x_.rotor[0], x_.rotor[1], x_.rotor[2], x_.rotor[3]};
+  const v4 EWc = W - WC;
   v4 S = {trig_.s[0], trig_.s[1], trig_.s[2], 0}, C = {trig_.c[0], trig_.c[1], trig_.c[2], 1};
+  double cj = 1.0;
+  int since_sync = steps_since_sync_;
 
   for (int j = 0; j < n; ++j, grid += 2) {
-    if (steps_since_sync_ >= kTrigResyncSteps) {
+    if (since_sync >= kTrigResyncSteps) {
       S = v4{std::sin(E[0]), std::sin(E[1]), std::sin(E[2]), 0};
       C = v4{std::cos(E[0]), std::cos(E[1]), std::cos(E[2]), 1};
-      steps_since_sync_ = 0;
+      since_sync = 0;
     }
-    ++steps_since_sync_;
-    const v4 EW = kLag ? W - k.WC : v4{0, 0, 0, 0};
+    ++since_sync;
+    const v4 EW = W - WC;
     v4 KR1, KR2, KR3, KR4, KV1, KV2, KV3, KV4;
     // Stage 1: the step's start.
-    deriv4<kRotors>(k, R, V, W, S, C, grid[0], KR1, KV1);
-    last_accel_ = {KV1[0], KV1[1], KV1[2]};
+    deriv4(k, R, V, kQuad ? u_quad(cj) : u_clamp4(k, W), S, C, grid[0], KR1, KV1);
+    if (j == n - 1) last_accel_ = {KV1[0], KV1[1], KV1[2]};
     // Stage 2: x + h/2 k1; sin/cos as RK4 stage values of the carried states, (S, C)' = (C, -S) R.
     const v4 R2 = R + HH * KR1, V2 = V + HH * KV1;
     const v4 S2 = S + HH * (C * R), C2 = C + HH * (S * -R);
-    deriv4<kRotors>(k, R2, V2, kLag ? k.WC + G2 * EW : W, S2, C2, grid[1], KR2, KV2);
+    deriv4(k, R2, V2, kQuad ? u_quad(ks.g2 * cj) : u_clamp4(k, WC + bc4(ks.g2) * EW), S2, C2, grid[1], KR2, KV2);
     // Stage 3: x + h/2 k2.
     const v4 R3 = R + HH * KR2, V3 = V + HH * KV2;
     const v4 S3 = S + HH * (C2 * R2), C3 = C + HH * (S2 * -R2);
-    deriv4<kRotors>(k, R3, V3, kLag ? k.WC + G3 * EW : W, S3, C3, grid[1], KR3, KV3);
+    deriv4(k, R3, V3, kQuad ? u_quad(ks.g3 * cj) : u_clamp4(k, WC + bc4(ks.g3) * EW), S3, C3, grid[1], KR3, KV3);
     // Stage 4: x + h k3.
     const v4 R4 = R + H * KR3, V4 = V + H * KV3;
     const v4 S4 = S + H * (C3 * R3), C4 = C + H * (S3 * -R3);
-    deriv4<kRotors>(k, R4, V4, kLag ? k.WC + G4 * EW : W, S4, C4, grid[2], KR4, KV4);
+    deriv4(k, R4, V4, kQuad ? u_quad(ks.g4 * cj) : u_clamp4(k, WC + bc4(ks.g4) * EW), S4, C4, grid[2], KR4, KV4);
     // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
     const v4 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
     P = P + H6 * (V + TWO * V2 + TWO * V3 + V4);
@@ -483,9 +540,12 @@ __attribute__((target("avx2"))) void Plant::advance_avx2(double h, int n, const 
     V = V + H6 * (KV1 + TWO * KV2 + TWO * KV3 + KV4);
     rotate4(S, C, En - E);
     E = En;
-    if constexpr (kLag) W = k.WC + GR * EW;
+    cj *= ks.gr;
+    if (!kQuad && ks.lag) W = WC + bc4(ks.gr) * EW;
   }
+  if (kQuad && ks.lag) W = WC + bc4(cj) * EWc;
 
+  steps_since_sync_ = since_sync;
   x_.euler = {E[0], E[1], E[2]};
   x_.rate = {R[0], R[1], R[2]};
   x_.pos = {P[0], P[1], P[2]};
@@ -497,27 +557,26 @@ __attribute__((target("avx2"))) void Plant::advance_avx2(double h, int n, const 
   }
   trig_.at = x_.euler;
 }
+#undef u_quad
 #endif  // QC_PLANT_AVX2
 
 void Plant::advance(double h, int n, const StageDisturbance* grid) {
-  const bool rotors = mode_ == ActuatorMode::Rotors, lag = rotors && inv_motor_tc_ > 0.0;
+  if (n <= 0) return;
+  if (!trig_valid()) resync_trig();
+  const KernelSetup ks = kernel_setup(h);
 #if QC_PLANT_AVX2
   if (avx2_) {
-    if (lag)
-      advance_avx2<true, true>(h, n, grid);
-    else if (rotors)
-      advance_avx2<false, true>(h, n, grid);
+    if (ks.quad)
+      advance_avx2<true>(ks, n, grid);
     else
-      advance_avx2<false, false>(h, n, grid);
+      advance_avx2<false>(ks, n, grid);
     return;
   }
 #endif
-  if (lag)
-    advance_impl<true, true>(h, n, grid);
-  else if (rotors)
-    advance_impl<false, true>(h, n, grid);
+  if (ks.quad)
+    advance_sse2<true>(ks, n, grid);
   else
-    advance_impl<false, false>(h, n, grid);
+    advance_sse2<false>(ks, n, grid);
 }
 
 bool Plant::set_avx2(bool on) {

@@ -66,15 +66,12 @@ constexpr double kOmega[3] = {1.0, 0.1, 0.5};  // the frequencies of paper(): si
 
 DisturbanceGrid::DisturbanceGrid(const DisturbanceModel& model, double h, int n)
     : model_(model), h_(h), n_(n), d_(static_cast<std::size_t>(2 * n + 1)) {
-  const std::size_t count = d_.size();
-  for (int i = 0; i < 3; ++i) {
-    rs_[i].resize(count);
-    rc_[i].resize(count);
-    for (std::size_t m = 0; m < count; ++m) {
-      rs_[i][m] = std::sin(kOmega[i] * (double(m) * 0.5 * h));
-      rc_[i][m] = std::cos(kOmega[i] * (double(m) * 0.5 * h));
+  rot_.resize(d_.size());
+  for (std::size_t m = 0; m < d_.size(); ++m)
+    for (int i = 0; i < 3; ++i) {
+      rot_[m].c[i] = std::cos(kOmega[i] * (double(m) * 0.5 * h));
+      rot_[m].s[i] = std::sin(kOmega[i] * (double(m) * 0.5 * h));
     }
-  }
 }
 
 void DisturbanceGrid::sync(double t) {
@@ -95,17 +92,24 @@ const StageDisturbance* DisturbanceGrid::fill(double t) {
     ++fills_since_sync_;
     // sin(w (t + m h/2)) = sin(w t) cos(w m h/2) + cos(w t) sin(w m h/2).
     const double s0 = ps_[0], c0 = pc_[0], s1 = ps_[1], c1 = pc_[1], s2 = ps_[2], c2 = pc_[2];
+    const Rotation* r = rot_.data();
+    StageDisturbance* d = d_.data();
     for (std::size_t m = 0; m < count; ++m) {
-      const double sin_t = s0 * rc_[0][m] + c0 * rs_[0][m];
-      const double slow = s1 * rc_[1][m] + c1 * rs_[1][m];
-      const double half = 1.5 + 1.5 * (s2 * rc_[2][m] + c2 * rs_[2][m]);
-      d_[m] = {{2.5 * sin_t, slow, slow, 0.0}, {half, half, 1.5, 0.0}};
+      const double sin_t = s0 * r[m].c[0] + c0 * r[m].s[0];
+      const double slow = s1 * r[m].c[1] + c1 * r[m].s[1];
+      const double half = 1.5 + 1.5 * (s2 * r[m].c[2] + c2 * r[m].s[2]);
+      d[m].rot[0] = 2.5 * sin_t;
+      d[m].rot[1] = d[m].rot[2] = slow;
+      d[m].rot[3] = 0.0;
+      d[m].trans[0] = d[m].trans[1] = half;
+      d[m].trans[2] = 1.5;
+      d[m].trans[3] = 0.0;
     }
     // The phasors at the last sample: the next call's start.
-    const std::size_t e = count - 1;
+    const Rotation& e = rot_[count - 1];
     for (int i = 0; i < 3; ++i) {
-      const double s = ps_[i] * rc_[i][e] + pc_[i] * rs_[i][e];
-      pc_[i] = pc_[i] * rc_[i][e] - ps_[i] * rs_[i][e];
+      const double s = ps_[i] * e.c[i] + pc_[i] * e.s[i];
+      pc_[i] = pc_[i] * e.c[i] - ps_[i] * e.s[i];
       ps_[i] = s;
     }
   } else {

@@ -124,8 +124,8 @@ TEST(PlantReference, OneStepAgreesWithReference) {
     }
 }
 
-// The two kernels against each other over a closed-loop flight: both run the same operations
-// lane by lane except for the order of the sums in U3, U4, so they differ by rounding only.
+// The two kernels against each other, 2 s open loop: they run the same IEEE operations lane by
+// lane (no FMA), so the results are identical and do not depend on which one the CPU gets.
 TEST(PlantReference, Avx2AndSse2KernelsAgree) {
   const qc::Airframe<double> af = qc::luukkonen_airframe<double>();
   const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
@@ -147,7 +147,7 @@ TEST(PlantReference, Avx2AndSse2KernelsAgree) {
     worst = std::fmax(worst, max_state_diff(a.state(), b.state()));
   }
   std::printf("AVX2 vs SSE2 kernel, 2 s open loop: max state difference %.3g\n", worst);
-  EXPECT_LT(worst, 1e-9);
+  EXPECT_EQ(worst, 0.0);
 }
 
 // The disturbance table against the model evaluated at the reference's stage times, over 30 s of

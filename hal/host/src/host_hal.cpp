@@ -11,6 +11,8 @@ HostHal::HostHal(const sim::Plant& plant, const sim::NoiseSigmas& noise, double 
 
 std::uint64_t HostHal::micros() { return static_cast<std::uint64_t>(double(tick_) * period_ * 1e6); }
 
+// The callers test sigma > 0 first (no call per sample without noise); the same values and the
+// same random draws as calling it unconditionally.
 float HostHal::noisy(double value, double sigma) {
   return static_cast<float>(sigma > 0 ? value + sigma * normal_(rng_) : value);
 }
@@ -20,8 +22,8 @@ void HostHal::read_imu(ImuSample& out) {
   const auto f = plant_.specific_force();
   out.t_us = micros();
   for (int i = 0; i < 3; ++i) {
-    out.gyro[i] = noisy(pqr[i], noise_.gyro);
-    out.accel[i] = noisy(f[i], noise_.accel);
+    out.gyro[i] = noise_.gyro > 0 ? noisy(pqr[i], noise_.gyro) : static_cast<float>(pqr[i]);
+    out.accel[i] = noise_.accel > 0 ? noisy(f[i], noise_.accel) : static_cast<float>(f[i]);
   }
   out.fresh = true;
   if (!fault_.active(now_s())) return;
@@ -43,9 +45,9 @@ void HostHal::read_pose(PoseSample& out) {
   const sim::PlantState& x = plant_.state();
   out.t_us = micros();
   for (int i = 0; i < 3; ++i) {
-    out.pos[i] = noisy(x.pos[i], noise_.pos);
-    out.vel[i] = noisy(x.vel[i], noise_.vel);
-    out.euler[i] = noisy(x.euler[i], noise_.angle);
+    out.pos[i] = noise_.pos > 0 ? noisy(x.pos[i], noise_.pos) : static_cast<float>(x.pos[i]);
+    out.vel[i] = noise_.vel > 0 ? noisy(x.vel[i], noise_.vel) : static_cast<float>(x.vel[i]);
+    out.euler[i] = noise_.angle > 0 ? noisy(x.euler[i], noise_.angle) : static_cast<float>(x.euler[i]);
   }
   if (fault_.kind == sim::FaultKind::PoseJump && fault_.active(now_s())) out.pos[0] += 3.0f;
 }

@@ -3,15 +3,18 @@
 // so a transcription error in the controller's model shows up as a tracking error in the SIL.
 //
 // Two implementations of the same RK4 step on the same equations:
-//  * advance()/step(): the one the SIL runs. Per step it needs no libm call: the sines and cosines
-//    of the Euler angles are carried along with the state (angle addition from the step's start
-//    with a short Taylor series of the small increment, exact to ~1e-16, re-taken from libm every
-//    kTrigResyncSteps steps and whenever the angles were changed from outside), the coefficients
-//    of Eq.(1) are precomputed (multiplications instead of divisions) and the disturbance is taken
-//    from a table of the stage times (DisturbanceGrid) instead of being evaluated per stage.
+//  * advance()/step(): the one the SIL runs. No libm call per step: the sines and cosines of the
+//    Euler angles are carried with the state (at the RK4 stages as stage values of the states
+//    (sin, cos)' = (cos, -sin) x rate; at the step's end by angle addition with a short Taylor
+//    series of the increment, exact to ~1e-16; re-taken from libm every kTrigResyncSteps steps and
+//    whenever the angles were changed from outside), the coefficients of Eq.(1) are precomputed
+//    (multiplications instead of divisions), the linear motor lag is stepped in closed form, and
+//    the disturbance comes from a table of the stage times (DisturbanceGrid). Two kernels, AVX2
+//    (4 lanes, chosen at run time) and SSE2 (2 lanes), run the same IEEE operations lane by lane
+//    and give identical results.
 //  * step_reference(): the straightforward formulation (libm sin/cos of the angles at each of the
 //    four stages, divisions, d(t) at each stage time), kept as the reference that
-//    tests/sil/test_plant.cpp compares advance() against.
+//    tests/sil/test_plant.cpp compares advance() against (and SilConfig::reference_plant).
 #pragma once
 #include <array>
 
@@ -80,8 +83,10 @@ class Plant {
     double s[3], c[3];
     std::array<double, 3> at;
   };
-  template <bool kLag, bool kRotors> void advance_impl(double h, int n, const StageDisturbance* grid);
-  template <bool kLag, bool kRotors> void advance_avx2(double h, int n, const StageDisturbance* grid);
+  struct KernelSetup;
+  KernelSetup kernel_setup(double h) const;
+  template <bool kQuad> void advance_sse2(const KernelSetup& ks, int n, const StageDisturbance* grid);
+  template <bool kQuad> void advance_avx2(const KernelSetup& ks, int n, const StageDisturbance* grid);
   void resync_trig();
   bool trig_valid() const { return trig_.at == x_.euler; }
   void current_trig(double s[3], double c[3]) const;  // cache if valid, libm otherwise

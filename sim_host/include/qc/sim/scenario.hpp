@@ -63,7 +63,10 @@ class DisturbanceGrid {
   int n_;
   std::vector<StageDisturbance> d_;
   double ps_[3] = {0, 0, 0}, pc_[3] = {1, 1, 1};  // sin, cos of w t at this call's t
-  std::vector<double> rs_[3], rc_[3];              // sin, cos of w m h/2, m = 0..2n (libm)
+  struct Rotation {
+    double c[3], s[3];
+  };
+  std::vector<Rotation> rot_;  // cos, sin of w m h/2 (libm), m = 0..2n
   double next_t_ = 0;                              // t of a continuing call
   int fills_since_sync_ = kResyncFills;
 };
