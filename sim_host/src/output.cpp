@@ -1,5 +1,6 @@
 #include "qc/sim/output.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -13,8 +14,18 @@ const char* kHeader =
     "U1,U2,U3,U4,W1,W2,W3,W4,d1,d2,d3,d4,d5,d6,dhat1,dhat2,dhat3,dhat4,dhat5,dhat6,"
     "sat_rp,sat_yaw,sat_thrust_low,sat_thrust_high,sat_uz_floor,sat_tilt,sat_att_law,sat_pos_law,mode\n";
 
-template <std::size_t N> void put(std::ostream& o, const std::array<double, N>& a) {
-  for (double v : a) o << ',' << v;
+// ",v" for each element, formatted as the stream's precision(7) default format ("%.7g") would,
+// without the stream's per-number overhead.
+constexpr int kCsvPrecision = 7;
+char* put_number(char* p, double v) {
+  return std::to_chars(p, p + 32, v, std::chars_format::general, kCsvPrecision).ptr;
+}
+template <std::size_t N> char* put(char* p, const std::array<double, N>& a) {
+  for (double v : a) {
+    *p++ = ',';
+    p = put_number(p, v);
+  }
+  return p;
 }
 
 template <std::size_t N> std::string json_array(const std::array<double, N>& a) {
@@ -37,26 +48,32 @@ const char* actuator_name(ActuatorMode m) { return m == ActuatorMode::Ideal ? "i
 
 CsvWriter::CsvWriter(const std::string& path) : f_(path) {
   if (!f_) throw std::runtime_error("cannot open " + path);
-  f_.precision(7);
   f_ << kHeader;
 }
 
 void CsvWriter::write(const SilSample& s) {
-  f_ << s.t;
-  put(f_, s.x.euler);
-  put(f_, s.x.rate);
-  put(f_, s.x.pos);
-  put(f_, s.x.vel);
-  put(f_, s.ref_euler);
-  put(f_, s.ref_pos);
-  put(f_, s.err_pos);
-  put(f_, s.err_euler);
-  put(f_, s.u_cmd);
-  put(f_, s.rotor);
-  put(f_, s.d);
-  put(f_, s.d_hat);
-  for (int b = 0; b < 8; ++b) f_ << ',' << ((s.saturation >> b) & 1);
-  f_ << ',' << int(s.mode) << '\n';
+  char line[2048];  // 45 numbers of at most 14 characters each, 8 flags, the mode
+  char* p = put_number(line, s.t);
+  p = put(p, s.x.euler);
+  p = put(p, s.x.rate);
+  p = put(p, s.x.pos);
+  p = put(p, s.x.vel);
+  p = put(p, s.ref_euler);
+  p = put(p, s.ref_pos);
+  p = put(p, s.err_pos);
+  p = put(p, s.err_euler);
+  p = put(p, s.u_cmd);
+  p = put(p, s.rotor);
+  p = put(p, s.d);
+  p = put(p, s.d_hat);
+  for (int b = 0; b < 8; ++b) {
+    *p++ = ',';
+    *p++ = static_cast<char>('0' + ((s.saturation >> b) & 1));
+  }
+  *p++ = ',';
+  p = std::to_chars(p, p + 4, int(s.mode)).ptr;
+  *p++ = '\n';
+  f_.write(line, p - line);
 }
 
 std::string summary_json(const SilConfig& c, const SilSummary& s) {

@@ -14,6 +14,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
 
 #include "qc/sim/output.hpp"
 #include "qc/sim/sil.hpp"
@@ -126,4 +129,36 @@ TEST(Sil, RejectsUnusableRates) {
   EXPECT_THROW(qc::sim::run_sil(c), std::invalid_argument);
   c.rate_outer_hz = 2000;  // above the inner rate
   EXPECT_THROW(qc::sim::run_sil(c), std::invalid_argument);
+}
+
+// The CSV writer formats numbers with std::to_chars; the rows must be those of an ostream with
+// precision(7) (the writer before), byte for byte, including special values.
+TEST(Sil, CsvRowsAsTheStreamWrote) {
+  qc::sim::SilSample s{};
+  const double vals[] = {0.0, -0.0, 1e-5, 123456.789, -2.5e-300, 1e300, 3.141592653589793, -60.000004,
+                         std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()};
+  std::size_t k = 0;
+  auto fill = [&](auto& a) {
+    for (double& v : a) v = vals[k++ % (sizeof vals / sizeof vals[0])];
+  };
+  s.t = 12.345;
+  fill(s.x.euler); fill(s.x.rate); fill(s.x.pos); fill(s.x.vel); fill(s.ref_euler); fill(s.ref_pos);
+  fill(s.err_pos); fill(s.err_euler); fill(s.u_cmd); fill(s.rotor); fill(s.d); fill(s.d_hat);
+  s.saturation = 0xA5;
+  s.mode = 3;
+  const std::string path = ::testing::TempDir() + "csv_rows_test.csv";
+  { qc::sim::CsvWriter w(path); w.write(s); }
+  std::ifstream in(path);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  std::ostringstream o;
+  o.precision(7);
+  o << s.t;
+  auto put = [&](const auto& a) { for (double v : a) o << ',' << v; };
+  put(s.x.euler); put(s.x.rate); put(s.x.pos); put(s.x.vel); put(s.ref_euler); put(s.ref_pos);
+  put(s.err_pos); put(s.err_euler); put(s.u_cmd); put(s.rotor); put(s.d); put(s.d_hat);
+  for (int b = 0; b < 8; ++b) o << ',' << ((s.saturation >> b) & 1);
+  o << ',' << int(s.mode);
+  EXPECT_EQ(row, o.str());
 }
