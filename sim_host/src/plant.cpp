@@ -207,8 +207,8 @@ PlantState Plant::derivative_reference(const PlantState& x, const Disturbance& d
 // rotor reaches a speed limit during the call (both W and W_cmd inside [W_min, W_max]; the
 // stage speeds lie between them because 0 <= c <= 1), U1..U4, linear in the squared speeds, are
 // U = a + c (b + c g) with a, b, g the map of W_cmd^2, 2 W_cmd e and e^2: no per-stage clamp or
-// squares. Otherwise (and for a rotor pinned by a fault, whose speed is constant) the speeds are
-// clamped per stage as in the reference.
+// squares (a rotor pinned by a fault enters with its fixed speed and e = 0). Otherwise the stage
+// speeds are clamped per stage as in the reference. tests/sil/test_plant.cpp runs both paths.
 struct Plant::KernelSetup {
   double h, hh, h6;
   double g2 = 1, g3 = 1, g4 = 1, gr = 1;  // RK4 of the lag on e = 1 (all 1: speeds constant)
@@ -315,8 +315,9 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
                          const StageDisturbance& d, v2& KR, double& kr2, v2& KV,
                          double& kvz) __attribute__((always_inline)) {
     const double u2 = U23[0], u3 = U23[1];
-    KR = GA * swp(R) * bc(r2) - DR * R + U01 + load2(d.rot);
-    kr2 = ga2 * R[0] * R[1] - dr2 * r2 + u2 + d.rot[2];
+    // The inputs U + d are summed first (off the rates' dependency chain).
+    KR = GA * swp(R) * bc(r2) - DR * R + (U01 + load2(d.rot));
+    kr2 = ga2 * R[0] * R[1] - dr2 * r2 + (u2 + d.rot[2]);
     const double sf = S[0], st = S[1], cf = C[0], ct = C[1];
     // Third column of R = Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct).
     const v2 Bz = bc(cf * st) * T + bc(sf) * (swp(T) * v2{1.0, -1.0});
@@ -355,7 +356,7 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     const v2 R2 = R + HH * KR1, V2 = V + HH * KV1;
     const v2 Z2 = Z + HH * ZD1, Y2 = Y + HH * YD1;
     s = S + HH * (C * R);
-    c = C + HH * (S * -R);
+    c = C - HH * (S * R);
     t = T + HH * (swp(T) * v2{-Z[1], Z[1]});
     if constexpr (kQuad) u_quad(ks.g2 * cj, U01, U23);
     else u_clamp(WC01 + bc(ks.g2) * EW01, WC23 + bc(ks.g2) * EW23, U01, U23);
@@ -366,7 +367,7 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     const v2 Z3 = Z + HH * ZD2, Y3 = Y + HH * YD2;
     const v2 s2 = s, c2 = c, t2 = t;
     s = S + HH * (c2 * R2);
-    c = C + HH * (s2 * -R2);
+    c = C - HH * (s2 * R2);
     t = T + HH * (swp(t2) * v2{-Z2[1], Z2[1]});
     if constexpr (kQuad) u_quad(ks.g3 * cj, U01, U23);
     else u_clamp(WC01 + bc(ks.g3) * EW01, WC23 + bc(ks.g3) * EW23, U01, U23);
@@ -377,7 +378,7 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     const v2 Z4 = Z + H * ZD3, Y4 = Y + H * YD3;
     const v2 s3 = s, c3 = c, t3 = t;
     s = S + H * (c3 * R3);
-    c = C + H * (s3 * -R3);
+    c = C - H * (s3 * R3);
     t = T + H * (swp(t3) * v2{-Z3[1], Z3[1]});
     if constexpr (kQuad) u_quad(ks.g4 * cj, U01, U23);
     else u_clamp(WC01 + bc(ks.g4) * EW01, WC23 + bc(ks.g4) * EW23, U01, U23);
@@ -455,9 +456,10 @@ QC_AVX2_INLINE v4 u_quad4(v4 A, v4 B, v4 G, double cs) {
 QC_AVX2_INLINE void deriv4(const Avx2Consts& k, v4 R, v4 V, v4 U, v4 S, v4 C, const StageDisturbance& d, v4& KR,
                            v4& KV) {
   const v4 Dr = _mm256_load_pd(d.rot), Dt = _mm256_load_pd(d.trans);
-  // (a1 q r, a3 p r, a5 p q) - (a2 p, a4 q, a6 r) + U + d; lane 3 cleared (it holds U4).
-  KR = mask3(k.GA * __builtin_shufflevector(R, R, 1, 0, 0, 3) * __builtin_shufflevector(R, R, 2, 2, 1, 3) -
-             k.DR * R + U + Dr);
+  // (a1 q r, a3 p r, a5 p q) - (a2 p, a4 q, a6 r) + (U + d), the inputs summed first (off the
+  // rates' dependency chain) with lane 3 cleared (it holds U4).
+  KR = k.GA * __builtin_shufflevector(R, R, 1, 0, 0, 3) * __builtin_shufflevector(R, R, 2, 2, 1, 3) - k.DR * R +
+       mask3(U + Dr);
   // Third column of Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct, 0).
   const v4 X1 = __builtin_shufflevector(S, C, 1, 1, 5, 3);  // (st, st, ct, 0)
   const v4 X2 = __builtin_shufflevector(C, S, 2, 6, 3, 3);  // (cp, sp, 1, 1)
@@ -499,7 +501,6 @@ __attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, 
   const v4 WC = {rotor_cmd_[0], rotor_cmd_[1], rotor_cmd_[2], rotor_cmd_[3]};
   const v4 A = {ks.a[0], ks.a[1], ks.a[2], ks.a[3]}, B = {ks.b[0], ks.b[1], ks.b[2], ks.b[3]};
   const v4 G = {ks.g[0], ks.g[1], ks.g[2], ks.g[3]};
-#define u_quad(cs) u_quad4(A, B, G, cs)
 
   v4 E = {x_.euler[0], x_.euler[1], x_.euler[2], 0}, R = {x_.rate[0], x_.rate[1], x_.rate[2], 0};
   v4 P = {x_.pos[0], x_.pos[1], x_.pos[2], 0}, V = {x_.vel[0], x_.vel[1], x_.vel[2], 0};
@@ -519,20 +520,20 @@ __attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, 
     const v4 EW = W - WC;
     v4 KR1, KR2, KR3, KR4, KV1, KV2, KV3, KV4;
     // Stage 1: the step's start.
-    deriv4(k, R, V, kQuad ? u_quad(cj) : u_clamp4(k, W), S, C, grid[0], KR1, KV1);
+    deriv4(k, R, V, kQuad ? u_quad4(A, B, G, cj) : u_clamp4(k, W), S, C, grid[0], KR1, KV1);
     if (j == n - 1) last_accel_ = {KV1[0], KV1[1], KV1[2]};
     // Stage 2: x + h/2 k1; sin/cos as RK4 stage values of the carried states, (S, C)' = (C, -S) R.
     const v4 R2 = R + HH * KR1, V2 = V + HH * KV1;
-    const v4 S2 = S + HH * (C * R), C2 = C + HH * (S * -R);
-    deriv4(k, R2, V2, kQuad ? u_quad(ks.g2 * cj) : u_clamp4(k, WC + bc4(ks.g2) * EW), S2, C2, grid[1], KR2, KV2);
+    const v4 S2 = S + HH * (C * R), C2 = C - HH * (S * R);
+    deriv4(k, R2, V2, kQuad ? u_quad4(A, B, G, ks.g2 * cj) : u_clamp4(k, WC + bc4(ks.g2) * EW), S2, C2, grid[1], KR2, KV2);
     // Stage 3: x + h/2 k2.
     const v4 R3 = R + HH * KR2, V3 = V + HH * KV2;
-    const v4 S3 = S + HH * (C2 * R2), C3 = C + HH * (S2 * -R2);
-    deriv4(k, R3, V3, kQuad ? u_quad(ks.g3 * cj) : u_clamp4(k, WC + bc4(ks.g3) * EW), S3, C3, grid[1], KR3, KV3);
+    const v4 S3 = S + HH * (C2 * R2), C3 = C - HH * (S2 * R2);
+    deriv4(k, R3, V3, kQuad ? u_quad4(A, B, G, ks.g3 * cj) : u_clamp4(k, WC + bc4(ks.g3) * EW), S3, C3, grid[1], KR3, KV3);
     // Stage 4: x + h k3.
     const v4 R4 = R + H * KR3, V4 = V + H * KV3;
-    const v4 S4 = S + H * (C3 * R3), C4 = C + H * (S3 * -R3);
-    deriv4(k, R4, V4, kQuad ? u_quad(ks.g4 * cj) : u_clamp4(k, WC + bc4(ks.g4) * EW), S4, C4, grid[2], KR4, KV4);
+    const v4 S4 = S + H * (C3 * R3), C4 = C - H * (S3 * R3);
+    deriv4(k, R4, V4, kQuad ? u_quad4(A, B, G, ks.g4 * cj) : u_clamp4(k, WC + bc4(ks.g4) * EW), S4, C4, grid[2], KR4, KV4);
     // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
     const v4 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
     P = P + H6 * (V + TWO * V2 + TWO * V3 + V4);
@@ -557,7 +558,6 @@ __attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, 
   }
   trig_.at = x_.euler;
 }
-#undef u_quad
 #endif  // QC_PLANT_AVX2
 
 void Plant::advance(double h, int n, const StageDisturbance* grid) {

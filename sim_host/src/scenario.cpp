@@ -91,19 +91,20 @@ const StageDisturbance* DisturbanceGrid::fill(double t) {
     if (fills_since_sync_ >= kResyncFills || !(std::fabs(t - next_t_) <= 1e-6 * h_)) sync(t);
     ++fills_since_sync_;
     // sin(w (t + m h/2)) = sin(w t) cos(w m h/2) + cos(w t) sin(w m h/2).
-    const double s0 = ps_[0], c0 = pc_[0], s1 = ps_[1], c1 = pc_[1], s2 = ps_[2], c2 = pc_[2];
+    // Pairs (sin t, sin 0.1t) on SSE2 lanes (GCC/clang vector extension; element-wise IEEE).
+    using v2 = double __attribute__((vector_size(16)));
+    const v2 S01 = {ps_[0], ps_[1]}, C01 = {pc_[0], pc_[1]}, K = {2.5, 1.0}, T23 = {1.5, 0.0};
+    const double s2 = ps_[2], c2 = pc_[2];
     const Rotation* r = rot_.data();
     StageDisturbance* d = d_.data();
     for (std::size_t m = 0; m < count; ++m) {
-      const double sin_t = s0 * r[m].c[0] + c0 * r[m].s[0];
-      const double slow = s1 * r[m].c[1] + c1 * r[m].s[1];
+      const v2 sn = S01 * v2{r[m].c[0], r[m].c[1]} + C01 * v2{r[m].s[0], r[m].s[1]};  // (sin t, slow)
       const double half = 1.5 + 1.5 * (s2 * r[m].c[2] + c2 * r[m].s[2]);
-      d[m].rot[0] = 2.5 * sin_t;
-      d[m].rot[1] = d[m].rot[2] = slow;
-      d[m].rot[3] = 0.0;
-      d[m].trans[0] = d[m].trans[1] = half;
-      d[m].trans[2] = 1.5;
-      d[m].trans[3] = 0.0;
+      const v2 rot01 = sn * K, rot23 = {sn[1], 0.0}, tr01 = {half, half};  // 2.5 sin t, slow, slow, 0
+      __builtin_memcpy(d[m].rot, &rot01, sizeof rot01);
+      __builtin_memcpy(d[m].rot + 2, &rot23, sizeof rot23);
+      __builtin_memcpy(d[m].trans, &tr01, sizeof tr01);
+      __builtin_memcpy(d[m].trans + 2, &T23, sizeof T23);
     }
     // The phasors at the last sample: the next call's start.
     const Rotation& e = rot_[count - 1];
