@@ -215,9 +215,10 @@ TEST(PlantReference, OpenLoopTrajectoryAgreesWithReference) {
 // Closed loop: the whole SIL with both plants. The float core quantises what it reads to float,
 // so a rounding-level plant difference now and then flips a float rounding of a sensor value and
 // the (chattering) laws carry it on: the closed-loop differences are those of a rounding change,
-// far above the plant's own ~1e-14. Measured (printed): scenario 2 flight 7e-8 m, 1.9e-7 rad;
-// scenario 3 flight 4e-11 m; scenario 2 paper (20 kHz, the sensitive chattering set) 2e-7 m,
-// 1.8e-5 rad. Tolerances: 1e-5 m and 1e-4 rad on the logged trajectory, 1e-5 (m, rad, NDO units)
+// far above the plant's own ~1e-14. Measured (printed): scenario 2 flight 1.0e-7 m, 1.7e-7 rad;
+// scenario 3 flight 9.3e-8 m, 1.8e-7 rad; scenario 2 paper (20 kHz, the sensitive chattering
+// set) 1.5e-12 m here, 2e-7 m and 1.8e-5 rad with an earlier version of the kernels (the size a
+// flipped float rounding reaches in that set). Tolerances: 1e-5 m and 1e-4 rad on the logged trajectory, 1e-5 (m, rad, NDO units)
 // on the summary RMS figures: an order of magnitude below the 1e-4 m of
 // FloatCoreMatchesDoubleReference and two below the 1 mm / 1 mrad of sil.fast_math_matches_libm
 // (the other two rounding-level changes this SIL is checked against), and 1e-3 of the smallest
