@@ -2,7 +2,8 @@
 # Regenerates the cycle figures: builds the two bench images (cross build, preset stm32f405),
 #  1. runs the ctest sweep (--quick) on each and rewrites tests/cycles/baseline.json,
 #  2. runs the full sweep on both and rewrites the generated part of docs/cycles.md
-#     (per-block tables, CPU load, coverage summary and the unreached-branch list).
+#     (per-block tables, CPU load, coverage summary and the unreached-branch list) and the
+#     cycle table of README.md (between its cycles-readme markers).
 # Usage: tools/cycles/regen.sh [--no-baseline]   (from anywhere; needs /usr/bin/python3 with
 # python3-unicorn and python3-capstone, and arm-none-eabi-gcc)
 set -euo pipefail
@@ -35,4 +36,42 @@ doc = re.sub(r"<!-- cycles:begin -->.*<!-- cycles:end -->",
              lambda m: "<!-- cycles:begin -->\n" + gen + "<!-- cycles:end -->", doc, flags=re.S)
 open("docs/cycles.md", "w").write(doc)
 print("docs/cycles.md updated")
+
+# README's summary table (flight set, pessimistic worst case). "before": the naive newlib
+# version measured first by this tool (commit 177a27e), the required baseline.
+import json
+full = json.load(open(f"{out}/full.json"))
+before = dict(ndo=606, attitude_law=9303, position_law=6188, eq39=1240, mixer=505, step_rest=3015,
+              step=18228, isr_overhead=3441, tick=19909)
+def col(v):
+    d = full[v]["flight"]
+    b = dict((k, p) for k, (o, p) in d["blocks"]["step"].items())
+    b["isr_overhead"] = d["blocks"]["tick"]["isr_overhead"][1]
+    b["step"], b["tick"] = d["step"]["pess"], d["tick"]["pess"]
+    return b
+cols = [before, col("naive"), col("fast")]
+rows = [("NDO, both loops (Eq. 3)", "ndo"), ("attitude law (Eq. 11-15)", "attitude_law"),
+        ("position law (Eq. 23-36)", "position_law"), ("Eq.(39)", "eq39"), ("mixer", "mixer"),
+        ("rest of the step (command filters, motor model, glue)", "step_rest"),
+        ("**full control step**", "step"), ("ISR overhead (estimator, trajectory, failsafe, telemetry)", "isr_overhead"),
+        ("**whole ISR body**", "tick")]
+lines = ["| block (flight set) | before | naive | fast |", "|---|---:|---:|---:|"]
+for label, key in rows:
+    cells = [f"{c[key]:,}" for c in cols]
+    if label.startswith("**"):
+        cells = [f"**{x}**" for x in cells]
+    lines.append(f"| {label} | " + " | ".join(cells) + " |")
+load = lambda t, hz: f"{100.0 * t * hz / 168e6:.1f} %"
+lines.append("| worst tick at every tick, at 1 kHz / at 16 kHz (168 MHz) | " +
+             " | ".join(f"{load(c['tick'], 1e3)} / {load(c['tick'], 16e3)}" for c in cols) + " |")
+np_paper = full["fast"]["paper"]["nominal_period"]
+lines.append(f"| paper set at 16 kHz / 1 kHz, fast: worst step / worst ISR / mean tick of an outer period | | | "
+             f"{full['fast']['paper']['step']['pess']:,} / {full['fast']['paper']['tick']['pess']:,} / "
+             f"{np_paper['mean_pess']:,.0f} ({load(np_paper['mean_pess'], 16e3)} at 16 kHz) |")
+readme = open("README.md").read()
+readme = re.sub(r"<!-- cycles-readme:begin -->.*<!-- cycles-readme:end -->",
+                lambda m: "<!-- cycles-readme:begin -->\n" + "\n".join(lines) + "\n<!-- cycles-readme:end -->",
+                readme, flags=re.S)
+open("README.md", "w").write(readme)
+print("README.md cycle table updated")
 PYEOF
