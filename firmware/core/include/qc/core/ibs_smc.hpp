@@ -117,8 +117,8 @@ PositionLawOutput<T> position_ibs_smc(const IbsSmcPositionParams<T>& p, const Ib
   PositionLawOutput<T> out;
   const IbsSmcGains<T>& g = p.gains;
   for (int i = 0; i < 3; ++i) {
-    const T e = clamp(pos(i) - ref.pos(i), -p.e_limit, p.e_limit);
-    const T edot = clamp(vel(i) - ref.vel(i), -p.edot_limit, p.edot_limit);
+    const AxisError<T> err = position_axis_error(pos, vel, ref, i, p.e_limit, p.edot_limit);
+    const T e = err.e, edot = err.edot;
     out.e(i) = e;
     out.edot(i) = edot;
     // x2 enters as ref_rate + edot so the edot_limit clamp applies to the rate error too.

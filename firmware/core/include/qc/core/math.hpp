@@ -140,6 +140,16 @@ template <class T, class V> inline T attitude_angle_error(const V& angle, const 
 // three; an overflowing sum of finite elements reports false, and callers then check each).
 template <class V> inline bool sum_is_finite(const V& v) { return std::isfinite(v(0) + v(1) + v(2)); }
 
+// Position error of axis i and its rate, each clamped to its bound: what every position law
+// (NFTSMC, SMC, IBS-SMC) sees.
+template <class T> struct AxisError {
+  T e, edot;
+};
+template <class T, class V, class R>
+inline AxisError<T> position_axis_error(const V& pos, const V& vel, const R& ref, int i, T e_limit, T edot_limit) {
+  return {clamp(pos(i) - ref.pos(i), -e_limit, e_limit), clamp(vel(i) - ref.vel(i), -edot_limit, edot_limit)};
+}
+
 // NaN/Inf are replaced by `fallback`; finite values are clamped to [-limit, limit].
 template <class T> inline T finite_clamp(T x, T limit, T fallback = T(0)) {
   if (!std::isfinite(x)) return fallback;

@@ -118,8 +118,8 @@ void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const
                      PositionLawOutput<T>& out) {
   out.limited = false;
   for (int i = 0; i < 3; ++i) {
-    const T eps = clamp(pos(i) - ref.pos(i), -c.eps_limit, c.eps_limit);
-    const T epsdot = clamp(vel(i) - ref.vel(i), -c.epsdot_limit, c.epsdot_limit);
+    const AxisError<T> err = position_axis_error(pos, vel, ref, i, c.eps_limit, c.epsdot_limit);
+    const T eps = err.e, epsdot = err.edot;
     const T eps_pow = eval(c.eps_pow, eps), epsdot_pow = eval(c.epsdot_pow, epsdot);
     out.e(i) = eps;
     out.edot(i) = epsdot;

@@ -87,8 +87,8 @@ PositionLawOutput<T> position_smc(const SmcPositionParams<T>& p, const Vec3<T>& 
   PositionLawOutput<T> out;
   const SmcGains<T>& g = p.gains;
   for (int i = 0; i < 3; ++i) {
-    const T e = clamp(pos(i) - ref.pos(i), -p.e_limit, p.e_limit);
-    const T edot = clamp(vel(i) - ref.vel(i), -p.edot_limit, p.edot_limit);
+    const AxisError<T> err = position_axis_error(pos, vel, ref, i, p.e_limit, p.edot_limit);
+    const T e = err.e, edot = err.edot;
     out.e(i) = e;
     out.edot(i) = edot;
     out.u(i) = smc_channel(g.c(i), g.k(i), g.eta(i), g.boundary_layer, e, edot, drift(i), ref.acc(i),
