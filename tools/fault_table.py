@@ -6,9 +6,9 @@ its summary.json.
 usage: tools/fault_table.py [--sim build/host/bin/sim_host] [--out out/faults]
 """
 import argparse
-import json
 import os
-import subprocess
+
+from sim_summary import run_summary
 
 # name, window [s], flight [s], expected response
 CASES = [
@@ -40,11 +40,8 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|---|")
     for name, dur, flight, expect in CASES:
         out = os.path.join(a.out, f"{name}_{dur}")
-        subprocess.run([a.sim, "--scenario", "2", "--params", "flight", "--fault", name, "--fault-start", "8",
-                        "--fault-duration", str(dur), "--duration", str(flight), "--log-rate", "20", "--out", out],
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        with open(os.path.join(out, "summary.json")) as f:
-            j = json.load(f)
+        j = run_summary(a.sim, ["--scenario", 2, "--params", "flight", "--fault", name, "--fault-start", 8,
+                                "--fault-duration", dur, "--duration", flight, "--log-rate", 20], out, check=False)
         fs = None if j["failsafe_time_s"] is None else j["failsafe_time_s"] - 8.0
         armed = j["final_mode"] == "armed"
         print(f"| {name} | {dur:g} | {expect} | {j['final_mode']} | {fmt(fs)} | {fmt(j['max_error_after_fault_start_m'])} "

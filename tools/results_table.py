@@ -6,10 +6,9 @@ Each row is one `sim_host --scenario N --params P` run (default actuators and ra
 the metrics are read back from its summary.json.
 """
 import argparse
-import json
 import os
-import subprocess
-import sys
+
+from sim_summary import run_summary
 
 ROWS = [(s, p) for p in ("flight", "paper") for s in (1, 2, 3)]
 
@@ -28,13 +27,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|---|")
     for s, p in ROWS:
         out = os.path.join(a.out, f"s{s}_{p}")
-        r = subprocess.run([a.sim, "--scenario", str(s), "--params", p, "--out", out],
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            print(r.stdout, r.stderr, file=sys.stderr)
-            sys.exit(f"results_table: run s{s} {p} failed with {r.returncode}")
-        with open(os.path.join(out, "summary.json")) as f:
-            j = json.load(f)
+        j = run_summary(a.sim, ["--scenario", s, "--params", p], out)
         settle = "-" if j["settling_time_s"] is None else f"{j['settling_time_s']:.2f}"
         ndo = " / ".join(f"{x:.3g}" for x in j["ndo_rms"])
         print(f"| {s} | {p} | {j['actuators']} | {j['rate_inner_hz']:.0f}/{j['rate_outer_hz']:.0f} | "
