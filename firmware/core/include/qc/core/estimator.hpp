@@ -23,9 +23,10 @@ template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<
   m::sincos(wrap_pi(euler(0)), sf, cf);
   m::sincos(wrap_pi(euler(1)), st, ct);
   ct = ct >= T(0) ? (ct > cos_theta_min ? ct : cos_theta_min) : (ct < -cos_theta_min ? ct : -cos_theta_min);
-  const T tt = st / ct;
+  const T inv_ct = T(1) / ct;  // one division for tan(theta) and the psidot row
+  const T tt = st * inv_ct;
   return Vec3<T>(pqr(0) + sf * tt * pqr(1) + cf * tt * pqr(2), cf * pqr(1) - sf * pqr(2),
-                 (sf * pqr(1) + cf * pqr(2)) / ct);
+                 (sf * pqr(1) + cf * pqr(2)) * inv_ct);
 }
 
 template <class T> bool all_finite(const Vec3<T>& v) {
