@@ -77,6 +77,7 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     params.ibs_attitude.gains.chi_limit = ibs_chi_limit(params.ibs_attitude.gains);
     params.ibs_position.gains.chi_limit = ibs_chi_limit(params.ibs_position.gains);
   }
+  if (const char* why = params_problem(params)) throw std::invalid_argument(std::string("parameters: ") + why);
   const double inner = cfg.rate_inner_hz > 0 ? cfg.rate_inner_hz : double(params.inner_rate_hz);
   const double outer = cfg.rate_outer_hz > 0 ? cfg.rate_outer_hz : double(params.outer_rate_hz);
   if (!(inner >= 50 && inner <= 100000)) throw std::invalid_argument("--rate-inner must be in [50, 100000] Hz");

@@ -75,6 +75,28 @@ template <class T> struct Params {
   T outer_rate_hz = T(250);
 };
 
+// The ranges the per-tick code assumes of the NFTSMC laws' parameters (the coefficient builders
+// clamp into them so the laws stay total; this says so instead of clamping silently). Returns
+// the first field out of range, with its range, or nullptr. Checked by the SIL at start-up
+// (exit 2) and for both presets in tests/unit/test_params.cpp.
+template <class T> const char* params_problem(const Params<T>& p) {
+  const AttitudeNftsmcParams<T>& a = p.attitude;
+  if (!(a.gamma >= T(1) && a.gamma <= T(1.99))) return "attitude.gamma outside [1, 1.99] (Eq.(11): 1 < gamma < 2)";
+  for (int i = 0; i < 3; ++i) {
+    if (!(a.lambda(i) > T(0))) return "attitude.lambda must be > 0";
+    if (!(p.position.v_epsdot(i) > T(0))) return "position.v_epsdot (v2, v4, v6) must be > 0";
+  }
+  if (!(a.reach.alpha >= T(0) && a.reach.alpha <= T(2))) return "attitude.reach.alpha outside [0, 2]";
+  if (!(a.reach.beta >= T(0) && a.reach.beta <= T(2))) return "attitude.reach.beta outside [0, 2]";
+  if (!(a.reach.c1 >= T(0) && a.reach.c1 <= T(80))) return "attitude.reach.c1 outside [0, 80]";
+  if (!(a.reach.c2 >= T(0) && a.reach.c2 <= T(80))) return "attitude.reach.c2 outside [0, 80]";
+  if (!(a.s_limit > T(0) && a.s_limit <= T(1e18))) return "attitude.s_limit outside (0, 1e18]";
+  if (!(p.position.p >= T(1))) return "position.p must be >= 1";
+  if (!(position_exponent_epsdot(p.position) >= T(1)))
+    return "position exponent of epsdot (q, or p/q) must be >= 1 (the guard needs it)";
+  return nullptr;
+}
+
 // Table 1 (Liu's body, Luukkonen's rotor constants); rotor limits 0..2000 rad/s (seed-notes 2.5).
 template <class T> Airframe<T> table1_airframe() {
   Airframe<T> a{};
