@@ -94,7 +94,10 @@ int main() {
   g_hal = new (g_hal_mem) Stm32Hal(bc);
   // A clock fault is recorded but does not lock: HSI + PLL still gives 168 MHz; raw HSI
   // (PLL failure) runs every rate-derived timer correctly but with less CPU headroom.
-  g_hal->init(clk, fault_latched);
+  // Parameters outside the ranges the laws assume (qc::params_problem) lock arming, as a
+  // latched fault does: such an image never spins the motors.
+  const bool params_ok = qc::params_problem(*params) == nullptr;
+  g_hal->init(clk, fault_latched || !params_ok);
 
   qc::app::TaskConfig tc;
   tc.inner_rate_hz = float(bc.inner_rate_hz);
