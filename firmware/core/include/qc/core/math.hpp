@@ -15,24 +15,18 @@ namespace qc {
 
 // The transcendental functions the laws call, one place to switch implementation.
 namespace m {
-template <class T> inline T pow(T x, T r) { return std::pow(x, r); }
-template <class T> inline T exp(T x) { return std::exp(x); }
 template <class T> inline T log2(T x) { return std::log2(x); }
 template <class T> inline T exp2(T y) { return std::exp2(y); }
 template <class T> inline T exp2_in_range(T y) { return std::exp2(y); }  // y in [-126, 127]
-template <class T> inline T asin(T x) { return std::asin(x); }
 template <class T> inline T atan2(T y, T x) { return std::atan2(y, x); }
 template <class T> inline void sincos(T a, T& s, T& c) {
   s = std::sin(a);
   c = std::cos(a);
 }
 #if QC_FAST_MATH
-inline float pow(float x, float r) { return fast::fast_pow(x, r); }
-inline float exp(float x) { return fast::fast_exp(x); }
 inline float log2(float x) { return fast::fast_log2(x); }
 inline float exp2(float y) { return fast::fast_exp2(y); }
 inline float exp2_in_range(float y) { return fast::fast_exp2_in_range(y); }
-inline float asin(float x) { return fast::fast_asin(x); }
 inline float atan2(float y, float x) { return fast::fast_atan2(y, x); }
 inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
 #endif
@@ -43,8 +37,6 @@ template <class T> constexpr T kPi = T(3.14159265358979323846);
 
 template <class T> inline T sgn(T x) { return x > T(0) ? T(1) : (x < T(0) ? T(-1) : T(0)); }
 
-// sig^r(x) = |x|^r sgn(x), the signed power used throughout the paper.
-template <class T> inline T sig(T x, T r) { return sgn(x) * m::pow(std::fabs(x), r); }
 
 template <class T> inline T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
