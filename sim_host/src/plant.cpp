@@ -283,6 +283,16 @@ Plant::KernelSetup Plant::kernel_setup(double h) const {
   return k;
 }
 
+// One RK4 stage of the SSE2 kernel: its state (R, V, Z, Y and the carried sin/cos s, c, t) and
+// its derivative (KR, kr, KV, kv; ZD, YD the derivatives of the Z and Y pairs).
+namespace {
+struct Stage {
+  v2 R, V, Z, Y, s, c, t, ZD, YD;
+  double kr, kv;
+  v2 KR, KV;
+};
+}  // namespace
+
 // SSE2 kernel: pairs (phi, theta), (psi, r), (p, q), (x, y), (z, vz), (vx, vy), (W1, W2), (W3, W4).
 template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, const StageDisturbance* grid) {
   const double h = ks.h, hh = ks.hh, h6 = ks.h6;
@@ -335,6 +345,30 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
   double cj = 1.0;  // gr^j
   int since_sync = steps_since_sync_;
 
+  // One RK4 stage from the previous one: the state x + coef k_prev, sin/cos as RK4 stage values
+  // of the carried states, (S, C)' = (C, -S) rate (taken at the previous stage), U at the stage
+  // time (lag fraction `lag`) and the derivative there. The step's start values (R, V, Z, Y, S, C, T,
+  // the rotor command) are the loop's, by reference.
+  const auto next_stage = [&](const Stage& p, v2 coef, double lag, v2 ew01, v2 ew23,
+                              const StageDisturbance& d) __attribute__((always_inline)) {
+    Stage q;
+    q.R = R + coef * p.KR;
+    q.V = V + coef * p.KV;
+    const v2 Zq = Z + coef * p.ZD, Yq = Y + coef * p.YD;
+    q.s = S + coef * (p.c * p.R);
+    q.c = C - coef * (p.s * p.R);
+    q.t = T + coef * (swp(p.t) * v2{-p.Z[1], p.Z[1]});
+    q.Z = Zq;
+    q.Y = Yq;
+    v2 U01, U23;
+    if constexpr (kQuad) u_quad(lag * cj, U01, U23);
+    else u_clamp(WC01 + bc(lag) * ew01, WC23 + bc(lag) * ew23, U01, U23);
+    deriv(q.R, Zq[1], q.V, Yq[1], U01, U23, q.s, q.c, q.t, d, q.KR, q.kr, q.KV, q.kv);
+    q.ZD = v2{Zq[1], q.kr};
+    q.YD = v2{Yq[1], q.kv};
+    return q;
+  };
+
   for (int j = 0; j < n; ++j, grid += 2) {
     if (since_sync >= kTrigResyncSteps) {
       S = v2{std::sin(E[0]), std::sin(E[1])};
@@ -344,53 +378,26 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     }
     ++since_sync;
     const v2 EW01 = W01 - WC01, EW23 = W23 - WC23;
-    v2 U01, U23;
-    v2 KR1, KR2, KR3, KR4, KV1, KV2, KV3, KV4, s, c, t;
-    double kr1, kr2, kr3, kr4, kv1, kv2, kv3, kv4;
     // Stage 1: the step's start.
+    Stage s1{R, V, Z, Y, S, C, T, {}, {}, 0.0, 0.0, {}, {}};
+    v2 U01, U23;
     if constexpr (kQuad) u_quad(cj, U01, U23); else u_clamp(W01, W23, U01, U23);
-    deriv(R, Z[1], V, Y[1], U01, U23, S, C, T, grid[0], KR1, kr1, KV1, kv1);
-    if (j == n - 1) last_accel_ = {KV1[0], KV1[1], kv1};
-    const v2 ZD1 = {Z[1], kr1}, YD1 = {Y[1], kv1};
-    // Stage 2: x + h/2 k1; sin/cos as RK4 stage values of the carried states, (S, C)' = (C, -S) rate.
-    const v2 R2 = R + HH * KR1, V2 = V + HH * KV1;
-    const v2 Z2 = Z + HH * ZD1, Y2 = Y + HH * YD1;
-    s = S + HH * (C * R);
-    c = C - HH * (S * R);
-    t = T + HH * (swp(T) * v2{-Z[1], Z[1]});
-    if constexpr (kQuad) u_quad(ks.g2 * cj, U01, U23);
-    else u_clamp(WC01 + bc(ks.g2) * EW01, WC23 + bc(ks.g2) * EW23, U01, U23);
-    deriv(R2, Z2[1], V2, Y2[1], U01, U23, s, c, t, grid[1], KR2, kr2, KV2, kv2);
-    const v2 ZD2 = {Z2[1], kr2}, YD2 = {Y2[1], kv2};
-    // Stage 3: x + h/2 k2.
-    const v2 R3 = R + HH * KR2, V3 = V + HH * KV2;
-    const v2 Z3 = Z + HH * ZD2, Y3 = Y + HH * YD2;
-    const v2 s2 = s, c2 = c, t2 = t;
-    s = S + HH * (c2 * R2);
-    c = C - HH * (s2 * R2);
-    t = T + HH * (swp(t2) * v2{-Z2[1], Z2[1]});
-    if constexpr (kQuad) u_quad(ks.g3 * cj, U01, U23);
-    else u_clamp(WC01 + bc(ks.g3) * EW01, WC23 + bc(ks.g3) * EW23, U01, U23);
-    deriv(R3, Z3[1], V3, Y3[1], U01, U23, s, c, t, grid[1], KR3, kr3, KV3, kv3);
-    const v2 ZD3 = {Z3[1], kr3}, YD3 = {Y3[1], kv3};
-    // Stage 4: x + h k3.
-    const v2 R4 = R + H * KR3, V4 = V + H * KV3;
-    const v2 Z4 = Z + H * ZD3, Y4 = Y + H * YD3;
-    const v2 s3 = s, c3 = c, t3 = t;
-    s = S + H * (c3 * R3);
-    c = C - H * (s3 * R3);
-    t = T + H * (swp(t3) * v2{-Z3[1], Z3[1]});
-    if constexpr (kQuad) u_quad(ks.g4 * cj, U01, U23);
-    else u_clamp(WC01 + bc(ks.g4) * EW01, WC23 + bc(ks.g4) * EW23, U01, U23);
-    deriv(R4, Z4[1], V4, Y4[1], U01, U23, s, c, t, grid[2], KR4, kr4, KV4, kv4);
-    const v2 ZD4 = {Z4[1], kr4}, YD4 = {Y4[1], kv4};
+    deriv(R, Z[1], V, Y[1], U01, U23, S, C, T, grid[0], s1.KR, s1.kr, s1.KV, s1.kv);
+    if (j == n - 1) last_accel_ = {s1.KV[0], s1.KV[1], s1.kv};
+    s1.ZD = v2{Z[1], s1.kr};
+    s1.YD = v2{Y[1], s1.kv};
+    // Stages 2, 3 (x + h/2 k1, x + h/2 k2) and 4 (x + h k3).
+    const Stage s2 = next_stage(s1, HH, ks.g2, EW01, EW23, grid[1]);
+    const Stage s3 = next_stage(s2, HH, ks.g3, EW01, EW23, grid[1]);
+    const Stage s4 = next_stage(s3, H, ks.g4, EW01, EW23, grid[2]);
     // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
-    const v2 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
-    const v2 Zn = Z + H6 * (ZD1 + TWO * ZD2 + TWO * ZD3 + ZD4);
-    P = P + H6 * (V + TWO * V2 + TWO * V3 + V4);
-    Y = Y + H6 * (YD1 + TWO * YD2 + TWO * YD3 + YD4);
-    R = R + H6 * (KR1 + TWO * KR2 + TWO * KR3 + KR4);
-    V = V + H6 * (KV1 + TWO * KV2 + TWO * KV3 + KV4);
+    const auto rk4 = [&](v2 x, v2 k1, v2 k2, v2 k3, v2 k4) { return x + H6 * (k1 + TWO * k2 + TWO * k3 + k4); };
+    const v2 En = rk4(E, s1.R, s2.R, s3.R, s4.R);
+    const v2 Zn = rk4(Z, s1.ZD, s2.ZD, s3.ZD, s4.ZD);
+    P = rk4(P, s1.V, s2.V, s3.V, s4.V);
+    Y = rk4(Y, s1.YD, s2.YD, s3.YD, s4.YD);
+    R = rk4(R, s1.KR, s2.KR, s3.KR, s4.KR);
+    V = rk4(V, s1.KV, s2.KV, s3.KV, s4.KV);
     rotate2(S, C, En - E, S, C);
     T = rotate1(T, Zn[0] - Z[0]);
     E = En;
