@@ -5,10 +5,9 @@ its summary.json.
 
 usage: tools/fault_table.py [--sim build/host/bin/sim_host] [--out out/faults]
 """
-import argparse
 import os
 
-from sim_summary import run_summary
+from sim_summary import run_summary, table_args
 
 # name, window [s], flight [s], expected response
 CASES = [
@@ -31,10 +30,7 @@ def fmt(v, f="{:.3f}"):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--sim", default="build/host/bin/sim_host")
-    ap.add_argument("--out", default="out/faults")
-    a = ap.parse_args()
+    a = table_args("out/faults")
     print("| fault | window [s] | expected response | final mode | time to failsafe [s] | max error after 8 s, armed [m] "
           "| error over last 2 s [m] | max tilt [rad] | final vz [m/s] | commands finite |")
     print("|---|---|---|---|---|---|---|---|---|---|")

@@ -5,10 +5,9 @@ usage: tools/results_table.py [--sim build/host/bin/sim_host] [--out out/results
 Each row is one `sim_host --scenario N --params P` run (default actuators and rates of the set);
 the metrics are read back from its summary.json.
 """
-import argparse
 import os
 
-from sim_summary import run_summary
+from sim_summary import run_summary, table_args
 
 ROWS = [(s, p) for p in ("flight", "paper") for s in (1, 2, 3)]
 
@@ -18,10 +17,7 @@ def fmt3(v, scale=1.0, digits=4):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--sim", default="build/host/bin/sim_host")
-    ap.add_argument("--out", default="out/results")
-    a = ap.parse_args()
+    a = table_args("out/results")
     print("| scenario | params | actuators | inner/outer Hz | position RMS x/y/z [mm] | position max x/y/z [mm] "
           "| attitude RMS phi/theta/psi [mrad] | NDO RMS d1..d6 | saturation | settling [s] |")
     print("|---|---|---|---|---|---|---|---|---|---|")

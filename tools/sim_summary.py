@@ -1,4 +1,5 @@
 """Run sim_host once and read back its summary.json (shared by results_table.py and fault_table.py)."""
+import argparse
 import json
 import os
 import subprocess
@@ -14,3 +15,11 @@ def run_summary(sim, args, out, check=True):
         sys.exit(f"{os.path.basename(sys.argv[0])}: sim_host {' '.join(map(str, args))} failed with exit {r.returncode}")
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)
+
+
+def table_args(default_out):
+    """The table tools' command line: --sim (the sim_host binary) and --out (the runs' directory)."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sim", default="build/host/bin/sim_host")
+    ap.add_argument("--out", default=default_out)
+    return ap.parse_args()
