@@ -85,15 +85,21 @@ TEST(FastMath, Asin) {
 
 TEST(FastMath, SinCos) {
   double worst = 0;
-  sweep(200000, [](auto&, int i, int n) { return float(-6.2832 + 12.5664 * i / n); }, [&](float a) {
+  const auto check = [&](float a) {
     float s, c;
     f::fast_sincos(a, s, c);
     worst = std::fmax(worst, std::fmax(std::fabs(double(s) - std::sin(double(a))), std::fabs(double(c) - std::cos(double(a)))));
-  });
+  };
+  sweep(200000, [](auto&, int i, int n) { return float(-6.2832 + 12.5664 * i / n); }, check);
+  // Unwrapped angles over the whole domain: the kernel's own reduction (no wrap_pi first).
+  sweep(400000, [](auto&, int i, int n) { return float(-1e4 + 2e4 * i / n); }, check);
   EXPECT_LT(worst, 5e-7) << worst;
-  float s, c;
-  f::fast_sincos(INFINITY, s, c);
-  EXPECT_TRUE(std::isfinite(s) && std::isfinite(c));
+  for (float bad : {INFINITY, -INFINITY, NAN, 2e4f}) {
+    float s, c;
+    f::fast_sincos(bad, s, c);
+    EXPECT_EQ(s, 0.0f);
+    EXPECT_EQ(c, 1.0f);
+  }
 }
 
 TEST(FastMath, Exp2InRangeOverItsWholeDomain) {
@@ -117,5 +123,17 @@ TEST(FastMath, SinCosQuadrantsAndSigns) {
       EXPECT_NEAR(s, std::sin(double(a)), 5e-7) << a;
       EXPECT_NEAR(c, std::cos(double(a)), 5e-7) << a;
     }
+  }
+}
+
+TEST(FastMath, TablesMatchLibm) {
+  // The compile-time tables against double libm, rounded to float once: every entry exact.
+  for (int i = 0; i < 64; ++i) {
+    const auto& e = f::detail::kLog2Table.e[i];
+    const double c = 1.0 + double(2 * i + 1) / 128.0;
+    EXPECT_EQ(e.c, float(c)) << i;
+    EXPECT_EQ(e.inv_c, float(1.0 / c)) << i;
+    EXPECT_EQ(e.log2_c, float(std::log2(c))) << i;
+    EXPECT_EQ(f::detail::kExp2Table.e[i], float(std::exp2(double(i) / 64.0))) << i;
   }
 }

@@ -76,7 +76,7 @@ template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
 // |edot|^(1-gamma) -> 1/max(edot_pow, edot_floor^(gamma-1)). R = num/den (Eq.(12)) and the
 // gain share one division.
 template <class T>
-T attitude_control_channel(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow, T drift,
+QC_ALWAYS_INLINE T attitude_control_channel(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow, T drift,
                            T ref_acc, T d_hat) {
   const T s_b = clamp(s, -c.s_limit, c.s_limit);
   const Fraction<T> r = reaching_law_fraction(c.reach, s_b);
@@ -102,7 +102,7 @@ T attitude_control_channel(const AttitudeNftsmcParams<T>& p, T lambda, T rho, T 
 template <class T>
 void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, const Vec3<T>& rate,
                      const AttitudeReference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
-                     AttitudeLawOutput<T>& out) {
+                     AttitudeLawOutput<T>& QC_RESTRICT out) {
   out.limited = false;
   for (int i = 0; i < 3; ++i) {
     const T e = attitude_angle_error<T>(angle, ref.angle, i);

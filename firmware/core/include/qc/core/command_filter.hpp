@@ -6,6 +6,7 @@
 #pragma once
 #include <cmath>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/types.hpp"
 
 namespace qc {
@@ -65,7 +66,7 @@ template <class T> CommandFilterCoeffs<T> command_filter_discretise(const Comman
 // One period: the outputs are the state after the update and the filter's acceleration there.
 // The first call starts the filter at rest on r (no start-up transient).
 template <class T>
-FilteredCommand<T> command_filter_step(const CommandFilterCoeffs<T>& c, CommandFilterState<T>& st,
+FilteredCommand<T> command_filter_step(const CommandFilterCoeffs<T>& c, CommandFilterState<T>& QC_RESTRICT st,
                                        T r) {
   if (!st.started) {
     st.x1 = r;

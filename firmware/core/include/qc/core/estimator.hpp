@@ -20,8 +20,8 @@ template <class T> struct EstimatorParams {
 // W(phi, theta)^-1: Euler rates from body rates.
 template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<T>& pqr, T cos_theta_min) {
   T sf, cf, st, ct;
-  m::sincos(wrap_pi(euler(0)), sf, cf);
-  m::sincos(wrap_pi(euler(1)), st, ct);
+  m::sincos(euler(0), sf, cf);
+  m::sincos(euler(1), st, ct);
   ct = ct >= T(0) ? (ct > cos_theta_min ? ct : cos_theta_min) : (ct < -cos_theta_min ? ct : -cos_theta_min);
   const T inv_ct = T(1) / ct;  // one division for tan(theta) and the psidot row
   const T tt = st * inv_ct;

@@ -8,14 +8,16 @@
 //   fast_exp(x)           x in [-87, 88]       rel error <= 3e-7 + 7e-8 |x| (clamped outside)
 //   fast_atan2(y, x)      any finite y, x      abs error <= 4e-7 rad
 //   fast_asin(x)          x in [-1, 1] (clamped)  abs error <= 1e-6 rad
-//   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 5e-7 (|a| <= 2 pi), grows ~1e-7 |a|
-// log2 and exp2 reduce by 16-entry tables (log2: the top four mantissa bits; exp2: n mod 16)
-// and then need only a degree-4 / degree-3 series; rounding to an integer is the magic-number
+//   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 5e-7 (0 beyond: NaN, Inf, huge)
+// log2 and exp2 reduce by 64-entry tables (log2: the top six mantissa bits; exp2: n mod 64)
+// and then need only a degree-3 / degree-2 series; rounding to an integer is the magic-number
 // addition (x + 1.5 * 2^23), whose low mantissa bits are the integer.
 #pragma once
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+
+#include "qc/core/compiler.hpp"
 
 namespace qc::fast {
 
@@ -32,52 +34,75 @@ inline float from_bits(std::uint32_t u) {
 }
 }  // namespace detail
 
-// log2 x = e + log2 m, m in [1, 2). A 16-entry table splits [1, 2) at the top four mantissa
-// bits; c is the centre of m's sixteenth, so u = (m - c)/c has |u| <= 1/33 (m - c is exact)
-// and log2 m = log2 c + log2(1 + u). The series of ln(1 + u) to u^4 leaves u^5/5 < 7e-9.
-// No division, no branch.
+// log2 and exp2 reduce by 64-entry tables, computed at compile time (detail::make_*_table:
+// constexpr series in double, then rounded to float once; test_fast_math checks every entry
+// against libm). Entries are 16 bytes so an index is one shift.
 namespace detail {
 struct Log2Entry {
-  float c, inv_c, log2_c;
+  float c, inv_c, log2_c, pad;
 };
-inline constexpr Log2Entry kLog2Table[16] = {
-    {0x1.08p+0f, 0x1.f07c2p-1f, 0x1.6bad38p-5f}, {0x1.18p+0f, 0x1.d41d42p-1f, 0x1.08c588p-3f},
-    {0x1.28p+0f, 0x1.bacf92p-1f, 0x1.acf5e2p-3f}, {0x1.38p+0f, 0x1.a41a42p-1f, 0x1.24407ap-2f},
-    {0x1.48p+0f, 0x1.8f9c18p-1f, 0x1.6e221cp-2f}, {0x1.58p+0f, 0x1.7d05f4p-1f, 0x1.b47ecp-2f},
-    {0x1.68p+0f, 0x1.6c16c2p-1f, 0x1.f7a856p-2f}, {0x1.78p+0f, 0x1.5c9882p-1f, 0x1.1bf312p-1f},
-    {0x1.88p+0f, 0x1.4e5e0ap-1f, 0x1.3abb4p-1f},  {0x1.98p+0f, 0x1.414142p-1f, 0x1.584822p-1f},
-    {0x1.a8p+0f, 0x1.3521dp-1f, 0x1.74b1fep-1f},  {0x1.b8p+0f, 0x1.29e412p-1f, 0x1.900e62p-1f},
-    {0x1.c8p+0f, 0x1.1f7048p-1f, 0x1.aa709p-1f},  {0x1.d8p+0f, 0x1.15b1e6p-1f, 0x1.c3e9cap-1f},
-    {0x1.e8p+0f, 0x1.0c9714p-1f, 0x1.dc899ap-1f}, {0x1.f8p+0f, 0x1.041042p-1f, 0x1.f45e08p-1f}};
-// Bit patterns of 2^(i/16), i = 0..15 (float-rounded).
-inline constexpr std::uint32_t kExp2Bits[16] = {
-    0x3F800000u, 0x3F85AAC3u, 0x3F8B95C2u, 0x3F91C3D3u, 0x3F9837F0u, 0x3F9EF532u, 0x3FA5FED7u, 0x3FAD583Fu,
-    0x3FB504F3u, 0x3FBD08A4u, 0x3FC5672Au, 0x3FCE248Cu, 0x3FD744FDu, 0x3FE0CCDFu, 0x3FEAC0C7u, 0x3FF5257Du};
+constexpr double kLn2 = 0.69314718055994530942;
+// ln x for x in [1, 2] by 2 atanh((x-1)/(x+1)): |z| <= 1/3, 40 terms leave < 1e-40.
+constexpr double ln_series(double x) {
+  const double z = (x - 1.0) / (x + 1.0), z2 = z * z;
+  double sum = 0.0, term = z;
+  for (int k = 0; k < 40; ++k, term *= z2) sum += term / double(2 * k + 1);
+  return 2.0 * sum;
+}
+// 2^f for f in [0, 1] by the Taylor series of exp(f ln2): 30 terms leave < 1e-30.
+constexpr double exp2_series(double f) {
+  double sum = 1.0, term = 1.0;
+  for (int k = 1; k < 30; ++k) sum += (term *= f * kLn2 / double(k));
+  return sum;
+}
+template <class E, int N> struct Table {
+  E e[N];
+};
+// c = the centre of m's 64th of [1, 2): 1 + (2i + 1)/128 (exact in float).
+constexpr Table<Log2Entry, 64> make_log2_table() {
+  Table<Log2Entry, 64> t{};
+  for (int i = 0; i < 64; ++i) {
+    const double c = 1.0 + double(2 * i + 1) / 128.0;
+    t.e[i] = {float(c), float(1.0 / c), float(ln_series(c) / kLn2), 0.0f};
+  }
+  return t;
+}
+constexpr Table<float, 64> make_exp2_table() {  // 2^(i/64)
+  Table<float, 64> t{};
+  for (int i = 0; i < 64; ++i) t.e[i] = float(exp2_series(double(i) / 64.0));
+  return t;
+}
+inline constexpr Table<Log2Entry, 64> kLog2Table = make_log2_table();
+inline constexpr Table<float, 64> kExp2Table = make_exp2_table();
 constexpr float kRoundMagic = 12582912.0f;  // 1.5 * 2^23: x + magic rounds x to an integer
 }  // namespace detail
 
-// For x > 0 normal (callers pass |x| floored at the smallest normal: see qc::log2_abs).
-inline float fast_log2(float x) {
+// log2 x = e + log2 m, m in [1, 2). The table splits [1, 2) at the top six mantissa bits; c is
+// the centre of m's 64th, so v = (m - c)/c has |v| <= 1/129 (m - c is exact) and
+// log2 m = log2 c + log2(1 + v). The series of log2(1 + v) to v^3 leaves v^4/(4 ln2) < 2e-9.
+// No division, no branch. For x > 0 normal (callers pass |x| floored: see qc::log2_abs).
+QC_ALWAYS_INLINE float fast_log2(float x) {
   const std::uint32_t u = detail::bits(x);
-  const detail::Log2Entry& t = detail::kLog2Table[(u >> 19) & 15u];
+  const detail::Log2Entry& t = detail::kLog2Table.e[(u >> 17) & 63u];
   const float m = detail::from_bits((u & 0x007FFFFFu) | 0x3F800000u);
   const float v = (m - t.c) * t.inv_c;
-  const float ln1pv = v * (1.0f + v * (-0.5f + v * (0.333333343f + v * -0.25f)));
-  return float(int(u >> 23) - 127) + (t.log2_c + ln1pv * 1.44269504f);  // one rounding at |result|
+  const float log2_1pv = v * (1.44269504f + v * (-0.721347520f + v * 0.480898347f));
+  return float(int(u >> 23) - 127) + (t.log2_c + log2_1pv);  // one rounding at |result|
 }
 
-// 2^y = 2^e 2^(i/16) e^r: n = round(16 y) by the magic-number addition (no float->int
-// conversion, no floor), i = n mod 16 from a table, e = n div 16 added to the table entry's
-// exponent field, r = (y - n/16) ln 2, |r| <= ln2/32; e^r to r^3 leaves r^4/24 < 1e-8.
-// Precondition y in [-126, 127] (the callers' arguments are bounded by construction; NaN gives
-// NaN); fast_exp2 below clamps first.
-inline float fast_exp2_in_range(float y) {
-  const float t = y * 16.0f + detail::kRoundMagic;
+// 2^y = 2^e 2^(i/64) 2^(r/64): z = 64 y (exact), n = round(z) by the magic-number addition (no
+// float->int conversion, no floor), r = z - n (exact, |r| <= 1/2), i = n mod 64 from the
+// table, e = n div 64 added to the entry's exponent field; 2^(r/64) to second order in r
+// leaves (r ln2/64)^3/6 < 3e-8. Precondition y in [-126, 127] (the callers' arguments are
+// bounded by construction; NaN gives NaN); fast_exp2 below clamps first.
+QC_ALWAYS_INLINE float fast_exp2_in_range(float y) {
+  const float z = y * 64.0f;
+  const float t = z + detail::kRoundMagic;
   const std::uint32_t n_bits = detail::bits(t);  // 0x4B400000 + n: low bits are n (two's complement)
-  const float r = (y - (t - detail::kRoundMagic) * 0.0625f) * 0.693147181f;
-  const float er = 1.0f + r * (1.0f + r * (0.5f + r * 0.166666672f));
-  // (n & ~15) << 19 == (n div 16) << 23, and the 0x4B400000 offset shifts out entirely.
-  const std::uint32_t scale = detail::kExp2Bits[n_bits & 15u] + ((n_bits & ~15u) << 19);
+  const float r = z - (t - detail::kRoundMagic);
+  const float er = 1.0f + r * (0.0108304247f + r * 5.86490496e-5f);  // ln2/64, (ln2/64)^2/2
+  // (n & ~63) << 17 == (n div 64) << 23, and the 0x4B400000 offset shifts out entirely.
+  const std::uint32_t scale = detail::bits(detail::kExp2Table.e[n_bits & 63u]) + ((n_bits << 17) & 0xFF800000u);
   return detail::from_bits(scale) * er;
 }
 
@@ -124,24 +149,26 @@ inline float fast_asin(float x) {
   return fast_atan2(x, std::sqrt((1.0f - x) * (1.0f + x)));
 }
 
-// sin and cos together. q = round(a / (pi/2)) by the magic-number addition (its low bits give
-// the quadrant), r = a - q pi/2 (two-constant Cody-Waite split), |r| <= pi/4, then the minimax
-// polynomials of Cephes' sinf/cosf on [-pi/4, pi/4] (relative error about 3e-8 there).
-inline void fast_sincos(float a, float& s, float& c) {
-  if (!(std::fabs(a) <= 1e4f)) a = 0.0f;  // NaN/Inf/huge: defined, bounded (callers wrap first)
+// sin and cos together, for any |a| <= 1e4 rad (callers need not wrap first). q = round(a /
+// (pi/2)) by the magic-number addition (its low bits give the quadrant), r = a - q pi/2 by a
+// three-constant Cody-Waite split (the first two have trailing zeros: q c1, q c2 exact for
+// |q| < 2^13), |r| <= pi/4, then the minimax polynomials of Cephes' sinf/cosf on
+// [-pi/4, pi/4] (relative error about 3e-8 there). No branch.
+QC_ALWAYS_INLINE void fast_sincos(float a, float& s, float& c) {
+  a = std::fabs(a) <= 1e4f ? a : 0.0f;  // NaN/Inf/huge: defined, bounded
   const float t = a * 0.636619772f + detail::kRoundMagic;
   const float q = t - detail::kRoundMagic;
-  const float r = (a - q * 1.57079625f) - q * 7.54978995e-8f;
+  const float r = ((a - q * 1.5703125f) - q * 4.83751297e-4f) - q * 7.54978995e-8f;
   const float r2 = r * r;
   const float sr = r + r * r2 * (-1.6666654611e-1f + r2 * (8.3321608736e-3f + r2 * -1.9515295891e-4f));
   const float cr = 1.0f - 0.5f * r2 + r2 * r2 * (4.166664568298827e-2f + r2 * (-1.388731625493765e-3f + r2 * 2.443315711809948e-5f));
-  // Quadrant q: (s, c) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). Signs by flipping the
-  // sign bit (no branch); the swap is a select.
+  // Quadrant q: (s, c) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). The swap is a bit select
+  // on an all-ones mask, the signs a flip of the sign bit.
   const std::uint32_t quadrant = detail::bits(t);
-  const bool swap = (quadrant & 1u) != 0;
-  const float s0 = swap ? cr : sr, c0 = swap ? sr : cr;
-  s = detail::from_bits(detail::bits(s0) ^ ((quadrant & 2u) << 30));
-  c = detail::from_bits(detail::bits(c0) ^ (((quadrant + 1u) & 2u) << 30));
+  const std::uint32_t swap = 0u - (quadrant & 1u);
+  const std::uint32_t sb = detail::bits(sr), cb = detail::bits(cr);
+  s = detail::from_bits(((sb & ~swap) | (cb & swap)) ^ ((quadrant & 2u) << 30));
+  c = detail::from_bits(((cb & ~swap) | (sb & swap)) ^ (((quadrant + 1u) & 2u) << 30));
 }
 
 }  // namespace qc::fast

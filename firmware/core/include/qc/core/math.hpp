@@ -14,12 +14,18 @@
 namespace qc {
 
 // The transcendental functions the laws call, one place to switch implementation.
+template <class T> T wrap_pi(T a);  // below
+
 namespace m {
 template <class T> inline T log2(T x) { return std::log2(x); }
 template <class T> inline T exp2(T y) { return std::exp2(y); }
 template <class T> inline T exp2_in_range(T y) { return std::exp2(y); }  // y in [-126, 127]
 template <class T> inline T atan2(T y, T x) { return std::atan2(y, x); }
+// Any angle: libm's argument reduction is unbounded in time for large |a| (newlib's sinf takes
+// ~3.8k cycles beyond ~200 rad), so the angle is wrapped first; the fast kernel reduces its
+// argument itself in bounded time.
 template <class T> inline void sincos(T a, T& s, T& c) {
+  a = wrap_pi(a);
   s = std::sin(a);
   c = std::cos(a);
 }

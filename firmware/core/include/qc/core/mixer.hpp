@@ -56,7 +56,7 @@ template <class T> Vec4<T> rotor_squares_to_u(const MixerCoeffs<T>& c, const Vec
 }
 
 // Written into `out` (the controller's own record: no copy of the output per tick).
-template <class T> void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, MixerOutput<T>& out) {
+template <class T> void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, MixerOutput<T>& QC_RESTRICT out) {
   out.saturation = MixerSaturation{};
   Vec4<T> u;
   for (int i = 0; i < 4; ++i) u(i) = std::isfinite(u_cmd(i)) ? u_cmd(i) : T(0);

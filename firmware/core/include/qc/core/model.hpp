@@ -56,9 +56,9 @@ template <class T> Vec3<T> position_drift(const ModelCoefficients<T>& c, const V
 // Eq.(2): [Ux Uy Uz] = thrust direction(phi, theta, psi) * U4, with the corrected x/y terms.
 template <class T> Vec3<T> thrust_direction(const Vec3<T>& euler) {
   T sf, cf, st, ct, sp, cp;
-  m::sincos(wrap_pi(euler(0)), sf, cf);
-  m::sincos(wrap_pi(euler(1)), st, ct);
-  m::sincos(wrap_pi(euler(2)), sp, cp);
+  m::sincos(euler(0), sf, cf);
+  m::sincos(euler(1), st, ct);
+  m::sincos(euler(2), sp, cp);
   return Vec3<T>(cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct);
 }
 

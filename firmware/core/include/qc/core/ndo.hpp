@@ -52,7 +52,7 @@ template <class T> NdoCoeffs<T> ndo_discretise(const NdoParams<T>& p, T period_s
 // the new sample X2(k). The first call starts at d_hat = 0. d_hat is bounded per channel; the
 // bound acts on the state itself, so the estimate cannot wind up beyond it.
 template <class T>
-Vec3<T> ndo_update(const NdoCoeffs<T>& c, NdoState<T>& st, const Vec3<T>& x2, const Vec3<T>& f,
+Vec3<T> ndo_update(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, const Vec3<T>& x2, const Vec3<T>& f,
                    const Vec3<T>& u_applied_last) {
   if (st.started) {
     const Vec3<T> x2dot = (x2 - st.x2_prev) * c.rate;

@@ -115,7 +115,7 @@ T position_control_axis(const PositionNftsmcParams<T>& p, T v1, T v2, T tau, T e
 template <class T>
 void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const Vec3<T>& vel,
                      const Reference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
-                     PositionLawOutput<T>& out) {
+                     PositionLawOutput<T>& QC_RESTRICT out) {
   out.limited = false;
   for (int i = 0; i < 3; ++i) {
     const AxisError<T> err = position_axis_error(pos, vel, ref, i, c.eps_limit, c.epsdot_limit);

@@ -49,7 +49,7 @@ template <class T> struct Fraction {
 // can merge this division with its own. D >= -1, so both exponentials are at most exp(c) and
 // neither term can overflow; |s|^alpha and |s|^beta share one log2|s|.
 // |s| <= 2^60 expected (the attitude law passes s clamped to s_limit <= 1e3).
-template <class T> Fraction<T> reaching_law_fraction(const ReachingLawCoeffs<T>& c, T s) {
+template <class T> QC_ALWAYS_INLINE Fraction<T> reaching_law_fraction(const ReachingLawCoeffs<T>& c, T s) {
   const T abs_s = std::fabs(s);
   const T d = abs_s - T(1);
   const T delta = d < c.delta_max ? d : c.delta_max;  // NaN -> delta_max

@@ -37,7 +37,7 @@ template <class T> ThrustExtractionCoeffs<T> thrust_extraction_coeffs(const Thru
 // phi_d = atan2(a, sqrt(b^2 + Uz^2)), the same angle without asin's division and clamp.
 // Written into `out` (the controller's own record: no copy of the output per tick).
 template <class T>
-void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi, ThrustCommand<T>& out) {
+void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi, ThrustCommand<T>& QC_RESTRICT out) {
   out.uz_floored = false;
   out.tilt_limited = false;
   T ux = std::isfinite(u(0)) ? u(0) : T(0);
@@ -64,7 +64,7 @@ void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>
     u4 = c.u4_max;
   }
   T sp, cp;
-  m::sincos(wrap_pi(psi), sp, cp);
+  m::sincos(psi, sp, cp);
   const T a = ux * sp - uy * cp, b = ux * cp + uy * sp;
   out.u4 = u4;
   out.phi_d = m::atan2(a, std::sqrt(b * b + uz * uz));

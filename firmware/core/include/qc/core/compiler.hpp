@@ -1,0 +1,15 @@
+// Compiler hints for the per-tick code (GCC and Clang; other compilers get plain C++).
+#pragma once
+
+#if defined(__GNUC__)
+// The kernels and per-channel helpers sit inside the laws' loops: always inlined, so their
+// constants and table bases stay in registers across channels (a call reloads them).
+#define QC_ALWAYS_INLINE inline __attribute__((always_inline))
+// On a law's output record: it aliases none of the inputs (true at every call site: the
+// controller's records are distinct members), so a store to it does not force the compiler
+// to reload the coefficients and inputs it has in registers.
+#define QC_RESTRICT __restrict__
+#else
+#define QC_ALWAYS_INLINE inline
+#define QC_RESTRICT
+#endif
