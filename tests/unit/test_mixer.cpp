@@ -84,3 +84,29 @@ TEST(Mixer, NonFiniteCommandGivesBoundedSpeeds) {
   expect_in_limits(m);
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(std::isfinite(m.rotor_speed(i)));
 }
+
+TEST(Mixer, YawScaleIsTheLargestThatFits) {
+  // Random roll/pitch/yaw of both signs, inside the roll/pitch range: the yaw achieved leaves the
+  // rotor-square spread at most the range, and when yaw was cut the spread uses the range fully
+  // (a larger yaw would not fit), so the closed-form room is exactly the tightest pair's.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> rp(-60, 60), yw(-400, 400);
+  const double span = kMix.n_max - kMix.n_min;
+  int cut = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec4<double> u(rp(rng), rp(rng), yw(rng), kHoverU4);
+    const auto m = qc::mix(kMix, u);
+    if (m.saturation.roll_pitch) continue;
+    // Roll and pitch are met exactly: a room too large would push rotors into the clamp.
+    EXPECT_NEAR(m.u_achieved(0), u(0), 1e-6) << k;
+    EXPECT_NEAR(m.u_achieved(1), u(1), 1e-6) << k;
+    const Vec4<double> n = m.rotor_speed.cwiseProduct(m.rotor_speed);
+    const double spread = n.maxCoeff() - n.minCoeff();
+    EXPECT_LE(spread, span * (1 + 1e-12));
+    if (m.saturation.yaw) {
+      ++cut;
+      EXPECT_NEAR(spread, span, 1e-9 * span) << k;
+    }
+  }
+  EXPECT_GT(cut, 100);  // the sweep does exercise the cut
+}

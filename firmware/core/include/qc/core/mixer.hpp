@@ -10,7 +10,6 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "qc/core/math.hpp"
 #include "qc/core/model.hpp"
@@ -67,8 +66,9 @@ template <class T> void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, Mixer
   const Vec4<T> yaw_dir(-1, 1, -1, 1);
   T collective = u(3) * c.inv_4thrust;
 
-  // 1. roll/pitch
-  T rp_spread = rp.maxCoeff() - rp.minCoeff();
+  // 1. roll/pitch. rp = (-pq, -r, pq, r) spans 2 max(|r|, |pq|) (exactly maxCoeff - minCoeff).
+  const T ar = std::fabs(r), apq = std::fabs(pq);
+  const T rp_spread = T(2) * std::max(ar, apq);
   T yaw_scale = T(1);
   if (rp_spread > span) {
     rp *= span / rp_spread;
@@ -77,12 +77,9 @@ template <class T> void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, Mixer
   } else if (y != T(0)) {
     // 2. yaw: largest a in [0,1] with spread(rp + a y dir) <= span. Only pairs where yaw pushes
     // apart (i in the direction of y, j against it) constrain a: a <= (span - (rp_i - rp_j))/(2|y|).
-    // The smallest room over those pairs, then one division.
-    T room = std::numeric_limits<T>::infinity();  // y != 0: two pairs always constrain
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j)
-        if (yaw_dir(i) * y > T(0) && yaw_dir(j) * y < T(0)) room = std::min(room, span - (rp(i) - rp(j)));
-    room = std::max(room, T(0));
+    // For either sign of y the widest such pair is rp_i - rp_j = |r| + |pq| (i, j on different
+    // axes), so the smallest room is span - (|r| + |pq|); then one division.
+    const T room = std::max(span - (ar + apq), T(0));
     if (room < T(2) * std::fabs(y)) yaw_scale = room / (T(2) * std::fabs(y));
     if (yaw_scale < T(1)) out.saturation.yaw = true;
   }
