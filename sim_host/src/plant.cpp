@@ -229,11 +229,29 @@ void u_of_squares(const double q[4], const double cu[4], double out[4]) {
 }
 }  // namespace
 
-Plant::KernelSetup Plant::kernel_setup(double h) const {
+// The step lengths and the lag's RK4 stage fractions depend on h alone: computed once per h.
+void Plant::update_step_coefs(double h) {
+  StepCoefs& c = coefs_;
+  c.h = h;
+  c.hh = 0.5 * h;
+  c.h6 = h / 6.0;
+  const double k1 = -inv_motor_tc_;
+  c.g2 = 1.0 + c.hh * k1;
+  const double k2 = -inv_motor_tc_ * c.g2;
+  c.g3 = 1.0 + c.hh * k2;
+  const double k3 = -inv_motor_tc_ * c.g3;
+  c.g4 = 1.0 + h * k3;
+  const double k4 = -inv_motor_tc_ * c.g4;
+  c.gr = 1.0 + c.h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  c.in_unit = c.g2 >= 0 && c.g2 <= 1 && c.g3 >= 0 && c.g3 <= 1 && c.g4 >= 0 && c.g4 <= 1 && c.gr >= 0 && c.gr <= 1;
+}
+
+Plant::KernelSetup Plant::kernel_setup(double h) {
+  if (!(h == coefs_.h)) update_step_coefs(h);
   KernelSetup k;
   k.h = h;
-  k.hh = 0.5 * h;
-  k.h6 = h / 6.0;
+  k.hh = coefs_.hh;
+  k.h6 = coefs_.h6;
   for (int i = 0; i < 4; ++i) {
     k.lo[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_min;
     k.hi[i] = i == fault_rotor_ ? fault_speed_ : af_.rotor_max;
@@ -253,15 +271,11 @@ Plant::KernelSetup Plant::kernel_setup(double h) const {
     u_of_squares(q, cu, k.a);
     return k;
   }
-  const double k1 = -inv_motor_tc_;
-  k.g2 = 1.0 + k.hh * k1;
-  const double k2 = -inv_motor_tc_ * k.g2;
-  k.g3 = 1.0 + k.hh * k2;
-  const double k3 = -inv_motor_tc_ * k.g3;
-  k.g4 = 1.0 + h * k3;
-  const double k4 = -inv_motor_tc_ * k.g4;
-  k.gr = 1.0 + k.h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  k.quad = k.g2 >= 0 && k.g2 <= 1 && k.g3 >= 0 && k.g3 <= 1 && k.g4 >= 0 && k.g4 <= 1 && k.gr >= 0 && k.gr <= 1;
+  k.g2 = coefs_.g2;
+  k.g3 = coefs_.g3;
+  k.g4 = coefs_.g4;
+  k.gr = coefs_.gr;
+  k.quad = coefs_.in_unit;
   double q[4], p[4], r[4];
   for (int i = 0; i < 4; ++i) {
     double c = rotor_cmd_[i], e = x_.rotor[i] - rotor_cmd_[i];
@@ -494,8 +508,7 @@ QC_AVX2_INLINE void rotate4(v4& S, v4& C, v4 D) {
 }
 }  // namespace
 
-template <bool kQuad>
-__attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, int n, const StageDisturbance* grid) {
+template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks, int n, const StageDisturbance* grid) {
   const v4 HH = bc4(ks.hh), H = bc4(ks.h), H6 = bc4(ks.h6), TWO = bc4(2.0);
   Avx2Consts k;
   k.GA = v4{gyro_[0], gyro_[1], gyro_[2], 0};
@@ -565,6 +578,18 @@ __attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, 
   }
   trig_.at = x_.euler;
 }
+
+// The four-lane kernel compiled twice: for AVX2 (16 vector registers) and, where the CPU has
+// AVX-512VL, with its 32 registers (the same 256-bit operations, no spills to the stack).
+template <bool kQuad>
+__attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, int n, const StageDisturbance* grid) {
+  advance4<kQuad>(ks, n, grid);
+}
+template <bool kQuad>
+__attribute__((target("avx2,avx512f,avx512vl"))) void Plant::advance_avx512vl(const KernelSetup& ks, int n,
+                                                                             const StageDisturbance* grid) {
+  advance4<kQuad>(ks, n, grid);
+}
 #endif  // QC_PLANT_AVX2
 
 void Plant::advance(double h, int n, const StageDisturbance* grid) {
@@ -572,6 +597,13 @@ void Plant::advance(double h, int n, const StageDisturbance* grid) {
   if (!trig_valid()) resync_trig();
   const KernelSetup ks = kernel_setup(h);
 #if QC_PLANT_AVX2
+  if (avx512vl_) {
+    if (ks.quad)
+      advance_avx512vl<true>(ks, n, grid);
+    else
+      advance_avx512vl<false>(ks, n, grid);
+    return;
+  }
   if (avx2_) {
     if (ks.quad)
       advance_avx2<true>(ks, n, grid);
@@ -589,6 +621,7 @@ void Plant::advance(double h, int n, const StageDisturbance* grid) {
 bool Plant::set_avx2(bool on) {
 #if QC_PLANT_AVX2
   avx2_ = on && __builtin_cpu_supports("avx2");
+  avx512vl_ = avx2_ && wide_registers_ && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
 #else
   (void)on;
 #endif

@@ -124,6 +124,9 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   // With ideal actuators the mixer's rotor limits are not in the loop: count only the laws'.
   const std::uint8_t mask = cfg.actuators == ActuatorMode::Ideal ? 0xF0 : 0xFF;
   std::uint64_t log_countdown = 0;
+  // The disturbance at this period's RK4 stage times ([0] is d(t)); the next period's is filled
+  // right after the plant step, off the controller-plant dependency chain.
+  const StageDisturbance* dg = cfg.reference_plant ? nullptr : grid.fill(0.0);
   for (std::uint64_t k = 0; k < ticks; ++k) {
     const double t = double(k) * period;
     inject_fault(cfg.fault, t, task, plant);
@@ -131,8 +134,6 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     const hal::ActuatorCommand& cmd = hal.last_command();
     const hal::TelemetryRecord& rec = hal.last_telemetry();
     const PlantState& x = plant.state();
-    // The disturbance at this period's RK4 stage times; [0] is d(t).
-    const StageDisturbance* dg = cfg.reference_plant ? nullptr : grid.fill(t);
     const Disturbance d = dg ? disturbance_of(dg[0]) : dist(t);
 
     std::array<double, 3> ep, ea;
@@ -195,9 +196,10 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     if (t >= cfg.duration_s - 2.0) sum.final_error_m = std::max(sum.final_error_m, en);
     sum.max_tilt_rad = std::max({sum.max_tilt_rad, std::fabs(x.euler[0]), std::fabs(x.euler[1])});
     plant.set_command(u, w);
-    if (dg)
+    if (dg) {
       plant.advance(h, substeps, dg);
-    else
+      if (k + 1 < ticks) grid.fill(double(k + 1) * period);
+    } else
       for (int j = 0; j < substeps; ++j) plant.step_reference(t + j * h, h, dist);
     hal.advance_tick();
 

@@ -125,29 +125,34 @@ TEST(PlantReference, OneStepAgreesWithReference) {
 }
 
 // The two kernels against each other, 2 s open loop: they run the same IEEE operations lane by
-// lane (no FMA), so the results are identical and do not depend on which one the CPU gets.
+// lane (no FMA), so the results are identical and do not depend on which one the CPU gets. The
+// AVX2 kernel is checked in both of its builds (16 and, where the CPU has AVX-512VL, 32 registers).
 TEST(PlantReference, Avx2AndSse2KernelsAgree) {
   const qc::Airframe<double> af = qc::luukkonen_airframe<double>();
   const double hover = std::sqrt(af.mass * af.gravity / (4.0 * af.kappa));
   const qc::sim::DisturbanceModel model(qc::sim::scenario_spec(2), 3.0, 1);
-  Plant a(af, ActuatorMode::Rotors), b(af, ActuatorMode::Rotors);
-  if (!a.set_avx2(true)) GTEST_SKIP() << "no AVX2 on this CPU";
-  b.set_avx2(false);
-  a.mutable_state().rotor = b.mutable_state().rotor = {hover, hover, hover, hover};
-  qc::sim::DisturbanceGrid grid(model, 1e-4, 10);
-  double worst = 0;
-  for (int k = 0; k < 2000; ++k) {
-    const double t = double(k) * 1e-3, s = 30.0 * std::sin(3.0 * t);
-    const std::array<double, 4> wc = {hover + s, hover - 0.5 * s, hover + 0.8 * s, hover - s};
-    a.set_command({}, wc);
-    b.set_command({}, wc);
-    const qc::sim::StageDisturbance* g = grid.fill(t);
-    a.advance(1e-4, 10, g);
-    b.advance(1e-4, 10, g);
-    worst = std::fmax(worst, max_state_diff(a.state(), b.state()));
+  for (const bool wide : {true, false}) {
+    Plant a(af, ActuatorMode::Rotors), b(af, ActuatorMode::Rotors);
+    if (!a.set_avx2(true)) GTEST_SKIP() << "no AVX2 on this CPU";
+    if (a.set_wide_registers(wide) != wide) continue;  // no AVX-512VL on this CPU
+    b.set_avx2(false);
+    a.mutable_state().rotor = b.mutable_state().rotor = {hover, hover, hover, hover};
+    qc::sim::DisturbanceGrid grid(model, 1e-4, 10);
+    double worst = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const double t = double(k) * 1e-3, s = 30.0 * std::sin(3.0 * t);
+      const std::array<double, 4> wc = {hover + s, hover - 0.5 * s, hover + 0.8 * s, hover - s};
+      a.set_command({}, wc);
+      b.set_command({}, wc);
+      const qc::sim::StageDisturbance* g = grid.fill(t);
+      a.advance(1e-4, 10, g);
+      b.advance(1e-4, 10, g);
+      worst = std::fmax(worst, max_state_diff(a.state(), b.state()));
+    }
+    std::printf("AVX2 (%d registers) vs SSE2 kernel, 2 s open loop: max state difference %.3g\n", wide ? 32 : 16,
+                worst);
+    EXPECT_EQ(worst, 0.0);
   }
-  std::printf("AVX2 vs SSE2 kernel, 2 s open loop: max state difference %.3g\n", worst);
-  EXPECT_EQ(worst, 0.0);
 }
 
 // The disturbance table against the model evaluated at the reference's stage times, over 30 s of

@@ -10,8 +10,8 @@
 //    whenever the angles were changed from outside), the coefficients of Eq.(1) are precomputed
 //    (multiplications instead of divisions), the linear motor lag is stepped in closed form, and
 //    the disturbance comes from a table of the stage times (DisturbanceGrid). Two kernels, AVX2
-//    (4 lanes, chosen at run time) and SSE2 (2 lanes), run the same IEEE operations lane by lane
-//    and give identical results.
+//    (4 lanes, chosen at run time; built twice, for 16 and for AVX-512VL's 32 vector registers)
+//    and SSE2 (2 lanes), run the same IEEE operations lane by lane and give identical results.
 //  * step_reference(): the straightforward formulation (libm sin/cos of the angles at each of the
 //    four stages, divisions, d(t) at each stage time), kept as the reference that
 //    tests/sil/test_plant.cpp compares advance() against (and SilConfig::reference_plant).
@@ -61,6 +61,13 @@ class Plant {
   // advance() on four-wide AVX2 vectors where the CPU has them (the default) or on SSE2 pairs;
   // returns whether AVX2 is used. Both agree with step_reference (tests/sil/test_plant.cpp).
   bool set_avx2(bool on);
+  // Where AVX2 is used: run its build for AVX-512VL's 32 vector registers if the CPU has them
+  // (the default; the same operations, so the same results). Returns whether that build is used.
+  bool set_wide_registers(bool on) {
+    wide_registers_ = on;
+    set_avx2(avx2_);
+    return avx512vl_;
+  }
   // The reference formulation of one RK4 step (see the top of this file).
   template <class DistFn> void step_reference(double t, double h, const DistFn& d);
 
@@ -84,9 +91,12 @@ class Plant {
     std::array<double, 3> at;
   };
   struct KernelSetup;
-  KernelSetup kernel_setup(double h) const;
+  KernelSetup kernel_setup(double h);
+  void update_step_coefs(double h);
   template <bool kQuad> void advance_sse2(const KernelSetup& ks, int n, const StageDisturbance* grid);
   template <bool kQuad> void advance_avx2(const KernelSetup& ks, int n, const StageDisturbance* grid);
+  template <bool kQuad> void advance_avx512vl(const KernelSetup& ks, int n, const StageDisturbance* grid);
+  template <bool kQuad> void advance4(const KernelSetup& ks, int n, const StageDisturbance* grid);
   void resync_trig();
   bool trig_valid() const { return trig_.at == x_.euler; }
   void current_trig(double s[3], double c[3]) const;  // cache if valid, libm otherwise
@@ -104,8 +114,15 @@ class Plant {
   double u_roll_, u_pitch_, u_yaw_, u_thrust_;   // l kappa/Ix, l kappa/Iy, tau/Iz, kappa/m
   double inv_motor_tc_ = 0;                      // 1/motor_time_constant (0: no lag)
   Trig trig_{};
+  // h/2, h/6 and the lag's RK4 stage fractions (KernelSetup) for the last h (0: none yet).
+  struct StepCoefs {
+    double h = 0, hh = 0, h6 = 0, g2 = 1, g3 = 1, g4 = 1, gr = 1;
+    bool in_unit = true;  // all four fractions in [0, 1]
+  } coefs_;
   int steps_since_sync_ = kTrigResyncSteps;
   bool avx2_ = false;
+  bool avx512vl_ = false;       // the AVX2 kernel built for AVX-512VL's 32 registers
+  bool wide_registers_ = true;  // allow that build (set_wide_registers)
 };
 
 PlantState plant_axpy(const PlantState& x, double h, const PlantState& k);
