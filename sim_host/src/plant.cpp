@@ -333,8 +333,32 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     const v2 X = A2 + B2;             // (W1^2 + W3^2, W2^2 + W4^2)
     U23 = CU23 * (v2{X[1], X[0]} - v2{X[0], -X[1]});
   };
+  // The velocities' derivative (vx', vy') and vz' from the stage's V, vz, U4 and sin/cos.
+  const auto accel = [&](v2 V, double vz, double u3, v2 S, v2 C, v2 T, const StageDisturbance& d, v2& KV,
+                         double& kvz) __attribute__((always_inline)) {
+    const double sf = S[0], st = S[1], cf = C[0], ct = C[1];
+    // Third column of R = Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct).
+    const v2 Bz = bc(cf * st) * T + bc(sf) * (swp(T) * v2{1.0, -1.0});
+    KV = Bz * bc(u3) - DV * V + load2(d.trans);
+    kvz = cf * ct * u3 - g - dv2 * vz + d.trans[2];
+  };
+  // The rates' derivative at stages 2-4 (x + c k, k the previous stage's), expanded as in the
+  // AVX2 kernel (rates_next4, the same operations lane by lane): (GA a(R) + (c GA) a(k)) b(R_c)
+  // + ((U + d - DR R) - (c DR) k) with a(R) = (q, p, p), b(R_c) = (r_c, r_c, q_c).
+  struct RateCoef {
+    v2 GA, DR;
+    double ga2, dr2;
+  };
+  const RateCoef cHH = {HH * GA, HH * DR, hh * ga2, hh * dr2}, cH = {H * GA, H * DR, h * ga2, h * dr2};
+  v2 GX, DRR;         // GA a(R), DR R for (p', q') at the step's start
+  double gx2, drr2;   // the same for r'
+  const auto rates_next = [&](const Stage& p, const RateCoef& c, v2 Rc, double rc, v2 U01, double u2,
+                              const StageDisturbance& d, v2& KR, double& kr2) __attribute__((always_inline)) {
+    KR = (GX + c.GA * swp(p.KR)) * bc(rc) + (((U01 + load2(d.rot)) - DRR) - c.DR * p.KR);
+    kr2 = (gx2 + c.ga2 * p.KR[0]) * Rc[1] + (((u2 + d.rot[2]) - drr2) - c.dr2 * p.kr);
+  };
   // k = f(stage values, U, sin/cos of the stage angles, d): KR = (p', q') of R = (p, q),
-  // kr2 = r', KV = (vx', vy'), kvz = vz'.
+  // kr2 = r', KV = (vx', vy'), kvz = vz'. The rates' part at the step's start only (below).
   const auto deriv = [&](v2 R, double r2, v2 V, double vz, v2 U01, v2 U23, v2 S, v2 C, v2 T,
                          const StageDisturbance& d, v2& KR, double& kr2, v2& KV,
                          double& kvz) __attribute__((always_inline)) {
@@ -342,11 +366,7 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     // The inputs U + d are summed first (off the rates' dependency chain).
     KR = GA * swp(R) * bc(r2) - DR * R + (U01 + load2(d.rot));
     kr2 = ga2 * R[0] * R[1] - dr2 * r2 + (u2 + d.rot[2]);
-    const double sf = S[0], st = S[1], cf = C[0], ct = C[1];
-    // Third column of R = Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct).
-    const v2 Bz = bc(cf * st) * T + bc(sf) * (swp(T) * v2{1.0, -1.0});
-    KV = Bz * bc(u3) - DV * V + load2(d.trans);
-    kvz = cf * ct * u3 - g - dv2 * vz + d.trans[2];
+    accel(V, vz, u3, S, C, T, d, KV, kvz);
   };
 
   // State in pairs. E = (phi, theta), Z = (psi, r), R = (p, q) [Euler rates], P = (x, y),
@@ -363,7 +383,7 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
   // of the carried states, (S, C)' = (C, -S) rate (taken at the previous stage), U at the stage
   // time (lag fraction `lag`) and the derivative there. The step's start values (R, V, Z, Y, S, C, T,
   // the rotor command) are the loop's, by reference.
-  const auto next_stage = [&](const Stage& p, v2 coef, double lag, v2 ew01, v2 ew23,
+  const auto next_stage = [&](const Stage& p, v2 coef, const RateCoef& rc, double lag, v2 ew01, v2 ew23,
                               const StageDisturbance& d) __attribute__((always_inline)) {
     Stage q;
     q.R = R + coef * p.KR;
@@ -377,7 +397,8 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     v2 U01, U23;
     if constexpr (kQuad) u_quad(lag * cj, U01, U23);
     else u_clamp(WC01 + bc(lag) * ew01, WC23 + bc(lag) * ew23, U01, U23);
-    deriv(q.R, Zq[1], q.V, Yq[1], U01, U23, q.s, q.c, q.t, d, q.KR, q.kr, q.KV, q.kv);
+    rates_next(p, rc, q.R, Zq[1], U01, U23[0], d, q.KR, q.kr);
+    accel(q.V, Yq[1], U23[1], q.s, q.c, q.t, d, q.KV, q.kv);
     q.ZD = v2{Zq[1], q.kr};
     q.YD = v2{Yq[1], q.kv};
     return q;
@@ -401,9 +422,13 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
     s1.ZD = v2{Z[1], s1.kr};
     s1.YD = v2{Y[1], s1.kv};
     // Stages 2, 3 (x + h/2 k1, x + h/2 k2) and 4 (x + h k3).
-    const Stage s2 = next_stage(s1, HH, ks.g2, EW01, EW23, grid[1]);
-    const Stage s3 = next_stage(s2, HH, ks.g3, EW01, EW23, grid[1]);
-    const Stage s4 = next_stage(s3, H, ks.g4, EW01, EW23, grid[2]);
+    GX = GA * swp(R);
+    DRR = DR * R;
+    gx2 = ga2 * R[0];
+    drr2 = dr2 * Z[1];
+    const Stage s2 = next_stage(s1, HH, cHH, ks.g2, EW01, EW23, grid[1]);
+    const Stage s3 = next_stage(s2, HH, cHH, ks.g3, EW01, EW23, grid[1]);
+    const Stage s4 = next_stage(s3, H, cH, ks.g4, EW01, EW23, grid[2]);
     // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
     const auto rk4 = [&](v2 x, v2 k1, v2 k2, v2 k3, v2 k4) { return x + H6 * (k1 + TWO * k2 + TWO * k3 + k4); };
     const v2 En = rk4(E, s1.R, s2.R, s3.R, s4.R);
@@ -474,19 +499,36 @@ QC_AVX2_INLINE v4 u_quad4(v4 A, v4 B, v4 G, double cs) {
   return A + Cs * (B + Cs * G);
 }
 
-QC_AVX2_INLINE void deriv4(const Avx2Consts& k, v4 R, v4 V, v4 U, v4 S, v4 C, const StageDisturbance& d, v4& KR,
-                           v4& KV) {
-  const v4 Dr = _mm256_load_pd(d.rot), Dt = _mm256_load_pd(d.trans);
-  // (a1 q r, a3 p r, a5 p q) - (a2 p, a4 q, a6 r) + (U + d), the inputs summed first (off the
-  // rates' dependency chain) with lane 3 cleared (it holds U4).
-  KR = k.GA * __builtin_shufflevector(R, R, 1, 0, 0, 3) * __builtin_shufflevector(R, R, 2, 2, 1, 3) - k.DR * R +
-       mask3(U + Dr);
+// k for the rates: (a1 q r, a3 p r, a5 p q) - (a2 p, a4 q, a6 r) + (U + d), the inputs summed
+// first (off the rates' dependency chain) with lane 3 cleared (it holds U4).
+QC_AVX2_INLINE v4 gyro_a(v4 R) { return __builtin_shufflevector(R, R, 1, 0, 0, 3); }  // (q, p, p, 0)
+QC_AVX2_INLINE v4 gyro_b(v4 R) { return __builtin_shufflevector(R, R, 2, 2, 1, 3); }  // (r, r, q, 0)
+QC_AVX2_INLINE v4 rates4(const Avx2Consts& k, v4 R, v4 U, const StageDisturbance& d) {
+  return k.GA * gyro_a(R) * gyro_b(R) - k.DR * R + mask3(U + _mm256_load_pd(d.rot));
+}
+
+// The same at stages 2-4, R_c = R + c K (K the previous stage's k), expanded so that the terms of
+// the step's start R are off the stage-to-stage dependency chain:
+// (GA a(R) + (c GA) a(K)) b(R_c) + ((U + d - DR R) - (c DR) K).
+struct RateStep4 {
+  v4 GX, DRR;  // GA a(R), DR R
+};
+struct RateCoef4 {
+  v4 GA, DR;  // c GA, c DR
+};
+QC_AVX2_INLINE v4 rates_next4(const RateStep4& s, const RateCoef4& c, v4 K, v4 Rc, v4 U, const StageDisturbance& d) {
+  const v4 M = mask3(U + _mm256_load_pd(d.rot)) - s.DRR;
+  return (s.GX + c.GA * gyro_a(K)) * gyro_b(Rc) + (M - c.DR * K);
+}
+
+// k for the velocities.
+QC_AVX2_INLINE v4 accel4(const Avx2Consts& k, v4 V, v4 U, v4 S, v4 C, const StageDisturbance& d) {
   // Third column of Rz(psi) Ry(theta) Rx(phi): (cf st cp + sf sp, cf st sp - sf cp, cf ct, 0).
   const v4 X1 = __builtin_shufflevector(S, C, 1, 1, 5, 3);  // (st, st, ct, 0)
   const v4 X2 = __builtin_shufflevector(C, S, 2, 6, 3, 3);  // (cp, sp, 1, 1)
   const v4 X3 = __builtin_shufflevector(S, C, 2, 6, 3, 3);  // (sp, cp, 0, 0)
   const v4 Bz = bc4(C[0]) * X1 * X2 + (bc4(S[0]) * v4{1, -1, 0, 0}) * X3;
-  KV = Bz * __builtin_shufflevector(U, U, 3, 3, 3, 3) - k.G - k.DV * V + Dt;
+  return Bz * __builtin_shufflevector(U, U, 3, 3, 3, 3) - k.G - k.DV * V + _mm256_load_pd(d.trans);
 }
 
 QC_AVX2_INLINE void rotate4(v4& S, v4& C, v4 D) {
@@ -521,6 +563,7 @@ template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks,
   const v4 WC = {rotor_cmd_[0], rotor_cmd_[1], rotor_cmd_[2], rotor_cmd_[3]};
   const v4 A = {ks.a[0], ks.a[1], ks.a[2], ks.a[3]}, B = {ks.b[0], ks.b[1], ks.b[2], ks.b[3]};
   const v4 G = {ks.g[0], ks.g[1], ks.g[2], ks.g[3]};
+  const RateCoef4 cHH = {HH * k.GA, HH * k.DR}, cH = {H * k.GA, H * k.DR};
 
   v4 E = {x_.euler[0], x_.euler[1], x_.euler[2], 0}, R = {x_.rate[0], x_.rate[1], x_.rate[2], 0};
   v4 P = {x_.pos[0], x_.pos[1], x_.pos[2], 0}, V = {x_.vel[0], x_.vel[1], x_.vel[2], 0};
@@ -538,22 +581,26 @@ template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks,
     }
     ++since_sync;
     const v4 EW = W - WC;
-    v4 KR1, KR2, KR3, KR4, KV1, KV2, KV3, KV4;
     // Stage 1: the step's start.
-    deriv4(k, R, V, kQuad ? u_quad4(A, B, G, cj) : u_clamp4(k, W), S, C, grid[0], KR1, KV1);
+    const v4 U1 = kQuad ? u_quad4(A, B, G, cj) : u_clamp4(k, W);
+    const v4 KR1 = rates4(k, R, U1, grid[0]), KV1 = accel4(k, V, U1, S, C, grid[0]);
     if (j == n - 1) last_accel_ = {KV1[0], KV1[1], KV1[2]};
+    const RateStep4 rs = {k.GA * gyro_a(R), k.DR * R};
     // Stage 2: x + h/2 k1; sin/cos as RK4 stage values of the carried states, (S, C)' = (C, -S) R.
     const v4 R2 = R + HH * KR1, V2 = V + HH * KV1;
     const v4 S2 = S + HH * (C * R), C2 = C - HH * (S * R);
-    deriv4(k, R2, V2, kQuad ? u_quad4(A, B, G, ks.g2 * cj) : u_clamp4(k, WC + bc4(ks.g2) * EW), S2, C2, grid[1], KR2, KV2);
+    const v4 U2 = kQuad ? u_quad4(A, B, G, ks.g2 * cj) : u_clamp4(k, WC + bc4(ks.g2) * EW);
+    const v4 KR2 = rates_next4(rs, cHH, KR1, R2, U2, grid[1]), KV2 = accel4(k, V2, U2, S2, C2, grid[1]);
     // Stage 3: x + h/2 k2.
     const v4 R3 = R + HH * KR2, V3 = V + HH * KV2;
     const v4 S3 = S + HH * (C2 * R2), C3 = C - HH * (S2 * R2);
-    deriv4(k, R3, V3, kQuad ? u_quad4(A, B, G, ks.g3 * cj) : u_clamp4(k, WC + bc4(ks.g3) * EW), S3, C3, grid[1], KR3, KV3);
+    const v4 U3 = kQuad ? u_quad4(A, B, G, ks.g3 * cj) : u_clamp4(k, WC + bc4(ks.g3) * EW);
+    const v4 KR3 = rates_next4(rs, cHH, KR2, R3, U3, grid[1]), KV3 = accel4(k, V3, U3, S3, C3, grid[1]);
     // Stage 4: x + h k3.
     const v4 R4 = R + H * KR3, V4 = V + H * KV3;
     const v4 S4 = S + H * (C3 * R3), C4 = C - H * (S3 * R3);
-    deriv4(k, R4, V4, kQuad ? u_quad4(A, B, G, ks.g4 * cj) : u_clamp4(k, WC + bc4(ks.g4) * EW), S4, C4, grid[2], KR4, KV4);
+    const v4 U4 = kQuad ? u_quad4(A, B, G, ks.g4 * cj) : u_clamp4(k, WC + bc4(ks.g4) * EW);
+    const v4 KR4 = rates_next4(rs, cH, KR3, R4, U4, grid[2]), KV4 = accel4(k, V4, U4, S4, C4, grid[2]);
     // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
     const v4 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
     P = P + H6 * (V + TWO * V2 + TWO * V3 + V4);
