@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <random>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 #include <stdexcept>
 
 namespace qc::sim {
@@ -67,11 +70,23 @@ constexpr double kOmega[3] = {1.0, 0.1, 0.5};  // the frequencies of paper(): si
 DisturbanceGrid::DisturbanceGrid(const DisturbanceModel& model, double h, int n)
     : model_(model), h_(h), n_(n), d_(static_cast<std::size_t>(2 * n + 1)) {
   rot_.resize(d_.size());
-  for (std::size_t m = 0; m < d_.size(); ++m)
+  for (std::size_t m = 0; m < d_.size(); ++m) {
     for (int i = 0; i < 3; ++i) {
       rot_[m].c[i] = std::cos(kOmega[i] * (double(m) * 0.5 * h));
       rot_[m].s[i] = std::sin(kOmega[i] * (double(m) * 0.5 * h));
     }
+    rot_[m].c[3] = rot_[m].s[3] = 0.0;
+  }
+  set_avx2(true);
+}
+
+bool DisturbanceGrid::set_avx2(bool on) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  avx2_ = on && __builtin_cpu_supports("avx2");
+#else
+  (void)on;
+#endif
+  return avx2_;
 }
 
 void DisturbanceGrid::sync(double t) {
@@ -84,28 +99,57 @@ void DisturbanceGrid::sync(double t) {
   fills_since_sync_ = 0;
 }
 
+// paper() at the 2n + 1 stage times from the phasors at t:
+// sin(w (t + m h/2)) = sin(w t) cos(w m h/2) + cos(w t) sin(w m h/2).
+// Pairs (sin t, sin 0.1t) on SSE2 lanes (GCC/clang vector extension; element-wise IEEE).
+void DisturbanceGrid::fill_paper_sse2() {
+  using v2 = double __attribute__((vector_size(16)));
+  const v2 S01 = {ps_[0], ps_[1]}, C01 = {pc_[0], pc_[1]}, K = {2.5, 1.0}, T23 = {1.5, 0.0};
+  const double s2 = ps_[2], c2 = pc_[2];
+  const Rotation* r = rot_.data();
+  StageDisturbance* d = d_.data();
+  for (std::size_t m = 0; m < d_.size(); ++m) {
+    const v2 sn = S01 * v2{r[m].c[0], r[m].c[1]} + C01 * v2{r[m].s[0], r[m].s[1]};  // (sin t, slow)
+    const double half = 1.5 + 1.5 * (s2 * r[m].c[2] + c2 * r[m].s[2]);
+    const v2 rot01 = sn * K, rot23 = {sn[1], 0.0}, tr01 = {half, half};  // 2.5 sin t, slow, slow, 0
+    __builtin_memcpy(d[m].rot, &rot01, sizeof rot01);
+    __builtin_memcpy(d[m].rot + 2, &rot23, sizeof rot23);
+    __builtin_memcpy(d[m].trans, &tr01, sizeof tr01);
+    __builtin_memcpy(d[m].trans + 2, &T23, sizeof T23);
+  }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// The same on four lanes (sin t, sin 0.1t, sin 0.5t, 0), the same operations lane by lane, so the
+// same values: 2.5 sin t, 1 x slow, slow and 0 x 0 = +0; 1.5 + 1.5 x, 1.5 + 0 x = 1.5, 0 + 0 x = +0.
+__attribute__((target("avx2"))) void DisturbanceGrid::fill_paper_avx2() {
+  using v4 = double __attribute__((vector_size(32)));
+  const v4 S = {ps_[0], ps_[1], ps_[2], 0.0}, C = {pc_[0], pc_[1], pc_[2], 0.0};
+  const v4 K = {2.5, 1.0, 1.0, 0.0}, A = {1.5, 1.5, 1.5, 0.0}, B = {1.5, 1.5, 0.0, 0.0};
+  const Rotation* r = rot_.data();
+  StageDisturbance* d = d_.data();
+  for (std::size_t m = 0; m < d_.size(); ++m) {
+    const v4 sn = S * v4(_mm256_loadu_pd(r[m].c)) + C * v4(_mm256_loadu_pd(r[m].s));
+    const v4 rot = __builtin_shufflevector(sn, sn, 0, 1, 1, 3) * K;
+    const v4 trans = A + B * __builtin_shufflevector(sn, sn, 2, 2, 2, 2);
+    _mm256_store_pd(d[m].rot, rot);
+    _mm256_store_pd(d[m].trans, trans);
+  }
+}
+#else
+void DisturbanceGrid::fill_paper_avx2() { fill_paper_sse2(); }
+#endif
+
 const StageDisturbance* DisturbanceGrid::fill(double t) {
   const ScenarioSpec& spec = model_.spec();
   const auto count = static_cast<std::size_t>(2 * n_ + 1);
   if (spec.paper_disturbance) {
     if (fills_since_sync_ >= kResyncFills || !(std::fabs(t - next_t_) <= 1e-6 * h_)) sync(t);
     ++fills_since_sync_;
-    // sin(w (t + m h/2)) = sin(w t) cos(w m h/2) + cos(w t) sin(w m h/2).
-    // Pairs (sin t, sin 0.1t) on SSE2 lanes (GCC/clang vector extension; element-wise IEEE).
-    using v2 = double __attribute__((vector_size(16)));
-    const v2 S01 = {ps_[0], ps_[1]}, C01 = {pc_[0], pc_[1]}, K = {2.5, 1.0}, T23 = {1.5, 0.0};
-    const double s2 = ps_[2], c2 = pc_[2];
-    const Rotation* r = rot_.data();
-    StageDisturbance* d = d_.data();
-    for (std::size_t m = 0; m < count; ++m) {
-      const v2 sn = S01 * v2{r[m].c[0], r[m].c[1]} + C01 * v2{r[m].s[0], r[m].s[1]};  // (sin t, slow)
-      const double half = 1.5 + 1.5 * (s2 * r[m].c[2] + c2 * r[m].s[2]);
-      const v2 rot01 = sn * K, rot23 = {sn[1], 0.0}, tr01 = {half, half};  // 2.5 sin t, slow, slow, 0
-      __builtin_memcpy(d[m].rot, &rot01, sizeof rot01);
-      __builtin_memcpy(d[m].rot + 2, &rot23, sizeof rot23);
-      __builtin_memcpy(d[m].trans, &tr01, sizeof tr01);
-      __builtin_memcpy(d[m].trans + 2, &T23, sizeof T23);
-    }
+    if (avx2_)
+      fill_paper_avx2();
+    else
+      fill_paper_sse2();
     // The phasors at the last sample: the next call's start.
     const Rotation& e = rot_[count - 1];
     for (int i = 0; i < 3; ++i) {

@@ -155,6 +155,25 @@ TEST(PlantReference, Avx2AndSse2KernelsAgree) {
   }
 }
 
+// The table's AVX2 and SSE2 fills: the same operations lane by lane, identical tables.
+TEST(PlantReference, DisturbanceGridAvx2AndSse2Agree) {
+  const qc::sim::DisturbanceModel model(qc::sim::scenario_spec(3), 3.0, 1);
+  qc::sim::DisturbanceGrid a(model, 1e-4, 10), b(model, 1e-4, 10);
+  if (!a.set_avx2(true)) GTEST_SKIP() << "no AVX2 on this CPU";
+  b.set_avx2(false);
+  for (int k = 0; k < 2000; ++k) {
+    const qc::sim::StageDisturbance* ga = a.fill(double(k) * 1e-3);
+    const qc::sim::StageDisturbance* gb = b.fill(double(k) * 1e-3);
+    for (int m = 0; m < a.size(); ++m)
+      for (int i = 0; i < 4; ++i) {
+        ASSERT_EQ(ga[m].rot[i], gb[m].rot[i]);
+        ASSERT_EQ(ga[m].trans[i], gb[m].trans[i]);
+        ASSERT_EQ(std::signbit(ga[m].rot[i]), std::signbit(gb[m].rot[i]));
+        ASSERT_EQ(std::signbit(ga[m].trans[i]), std::signbit(gb[m].trans[i]));
+      }
+  }
+}
+
 // The disturbance table against the model evaluated at the reference's stage times, over 30 s of
 // 1 ms periods (scenario 2 and 3, and scaled x2). Measured (printed): ~1e-15. Tolerance 1e-12.
 TEST(PlantReference, DisturbanceGridAgreesWithModel) {

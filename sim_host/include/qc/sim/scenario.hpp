@@ -55,6 +55,9 @@ class DisturbanceGrid {
   DisturbanceGrid(const DisturbanceModel& model, double h, int n);
   const StageDisturbance* fill(double t);
   int size() const { return 2 * n_ + 1; }
+  // The sines on four-wide AVX2 vectors where the CPU has them (the default) or on SSE2 pairs:
+  // the same operations, the same values. Returns whether AVX2 is used.
+  bool set_avx2(bool on);
 
  private:
   void sync(double t);
@@ -64,8 +67,11 @@ class DisturbanceGrid {
   std::vector<StageDisturbance> d_;
   double ps_[3] = {0, 0, 0}, pc_[3] = {1, 1, 1};  // sin, cos of w t at this call's t
   struct Rotation {
-    double c[3], s[3];
+    double c[4], s[4];  // [3] = 0 (the AVX2 fill's fourth lane)
   };
+  void fill_paper_sse2();
+  void fill_paper_avx2();
+  bool avx2_ = false;
   std::vector<Rotation> rot_;  // cos, sin of w m h/2 (libm), m = 0..2n
   double next_t_ = 0;                              // t of a continuing call
   int fills_since_sync_ = kResyncFills;
