@@ -494,10 +494,7 @@ QC_AVX2_INLINE v4 u_clamp4(const Avx2Consts& k, v4 W) {
   return k.CU * (A - B);
 }
 
-QC_AVX2_INLINE v4 u_quad4(v4 A, v4 B, v4 G, double cs) {
-  const v4 Cs = bc4(cs);
-  return A + Cs * (B + Cs * G);
-}
+QC_AVX2_INLINE v4 u_quad4(v4 A, v4 B, v4 G, v4 Cs) { return A + Cs * (B + Cs * G); }
 
 // k for the rates: (a1 q r, a3 p r, a5 p q) - (a2 p, a4 q, a6 r) + (U + d), the inputs summed
 // first (off the rates' dependency chain) with lane 3 cleared (it holds U4).
@@ -570,7 +567,9 @@ template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks,
   v4 W = {x_.rotor[0], x_.rotor[1], x_.rotor[2], x_.rotor[3]};
   const v4 EWc = W - WC;
   v4 S = {trig_.s[0], trig_.s[1], trig_.s[2], 0}, C = {trig_.c[0], trig_.c[1], trig_.c[2], 1};
-  double cj = 1.0;
+  // gr^j and the stage fractions as vectors (the same products as the scalar kernel's, lane by lane).
+  v4 CJ = bc4(1.0);
+  const v4 G2 = bc4(ks.g2), G3 = bc4(ks.g3), G4 = bc4(ks.g4), GR = bc4(ks.gr);
   int since_sync = steps_since_sync_;
 
   for (int j = 0; j < n; ++j, grid += 2) {
@@ -582,24 +581,24 @@ template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks,
     ++since_sync;
     const v4 EW = W - WC;
     // Stage 1: the step's start.
-    const v4 U1 = kQuad ? u_quad4(A, B, G, cj) : u_clamp4(k, W);
+    const v4 U1 = kQuad ? u_quad4(A, B, G, CJ) : u_clamp4(k, W);
     const v4 KR1 = rates4(k, R, U1, grid[0]), KV1 = accel4(k, V, U1, S, C, grid[0]);
     if (j == n - 1) last_accel_ = {KV1[0], KV1[1], KV1[2]};
     const RateStep4 rs = {k.GA * gyro_a(R), k.DR * R};
     // Stage 2: x + h/2 k1; sin/cos as RK4 stage values of the carried states, (S, C)' = (C, -S) R.
     const v4 R2 = R + HH * KR1, V2 = V + HH * KV1;
     const v4 S2 = S + HH * (C * R), C2 = C - HH * (S * R);
-    const v4 U2 = kQuad ? u_quad4(A, B, G, ks.g2 * cj) : u_clamp4(k, WC + bc4(ks.g2) * EW);
+    const v4 U2 = kQuad ? u_quad4(A, B, G, G2 * CJ) : u_clamp4(k, WC + G2 * EW);
     const v4 KR2 = rates_next4(rs, cHH, KR1, R2, U2, grid[1]), KV2 = accel4(k, V2, U2, S2, C2, grid[1]);
     // Stage 3: x + h/2 k2.
     const v4 R3 = R + HH * KR2, V3 = V + HH * KV2;
     const v4 S3 = S + HH * (C2 * R2), C3 = C - HH * (S2 * R2);
-    const v4 U3 = kQuad ? u_quad4(A, B, G, ks.g3 * cj) : u_clamp4(k, WC + bc4(ks.g3) * EW);
+    const v4 U3 = kQuad ? u_quad4(A, B, G, G3 * CJ) : u_clamp4(k, WC + G3 * EW);
     const v4 KR3 = rates_next4(rs, cHH, KR2, R3, U3, grid[1]), KV3 = accel4(k, V3, U3, S3, C3, grid[1]);
     // Stage 4: x + h k3.
     const v4 R4 = R + H * KR3, V4 = V + H * KV3;
     const v4 S4 = S + H * (C3 * R3), C4 = C - H * (S3 * R3);
-    const v4 U4 = kQuad ? u_quad4(A, B, G, ks.g4 * cj) : u_clamp4(k, WC + bc4(ks.g4) * EW);
+    const v4 U4 = kQuad ? u_quad4(A, B, G, G4 * CJ) : u_clamp4(k, WC + G4 * EW);
     const v4 KR4 = rates_next4(rs, cH, KR3, R4, U4, grid[2]), KV4 = accel4(k, V4, U4, S4, C4, grid[2]);
     // x + h/6 ((k1 + 2 k2) + 2 k3 + k4), summed in the reference's order.
     const v4 En = E + H6 * (R + TWO * R2 + TWO * R3 + R4);
@@ -608,10 +607,10 @@ template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks,
     V = V + H6 * (KV1 + TWO * KV2 + TWO * KV3 + KV4);
     rotate4(S, C, En - E);
     E = En;
-    cj *= ks.gr;
-    if (!kQuad && ks.lag) W = WC + bc4(ks.gr) * EW;
+    CJ = CJ * GR;
+    if (!kQuad && ks.lag) W = WC + GR * EW;
   }
-  if (kQuad && ks.lag) W = WC + bc4(cj) * EWc;
+  if (kQuad && ks.lag) W = WC + CJ * EWc;
 
   steps_since_sync_ = since_sync;
   x_.euler = {E[0], E[1], E[2]};
@@ -627,7 +626,7 @@ template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks,
 }
 
 // The four-lane kernel compiled twice: for AVX2 (16 vector registers) and, where the CPU has
-// AVX-512VL, with its 32 registers (the same 256-bit operations, no spills to the stack).
+// AVX-512VL, with its 32 registers (the same 256-bit operations, far fewer spills to the stack).
 template <bool kQuad>
 __attribute__((target("avx2"))) void Plant::advance_avx2(const KernelSetup& ks, int n, const StageDisturbance* grid) {
   advance4<kQuad>(ks, n, grid);
