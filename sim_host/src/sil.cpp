@@ -52,12 +52,12 @@ double wrap_2pi_remainder(double x) {
   return std::fabs(x) <= 0.5 * two_pi ? x : std::remainder(x, two_pi);
 }
 
+// Finiteness tests without a branch per value: 0 x is +-0 for a finite x and NaN for an infinite
+// or NaN one, so a sum of such products is 0 exactly when every x is finite.
 bool finite_state(const PlantState& x) {
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(x.euler[i]) || !std::isfinite(x.rate[i]) || !std::isfinite(x.pos[i]) ||
-        !std::isfinite(x.vel[i]))
-      return false;
-  return true;
+  double z = 0;
+  for (int i = 0; i < 3; ++i) z += (0.0 * x.euler[i] + 0.0 * x.rate[i]) + (0.0 * x.pos[i] + 0.0 * x.vel[i]);
+  return z == 0;
 }
 
 template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& sink) {
@@ -124,6 +124,9 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   // With ideal actuators the mixer's rotor limits are not in the loop: count only the laws'.
   const std::uint8_t mask = cfg.actuators == ActuatorMode::Ideal ? 0xF0 : 0xFF;
   std::uint64_t log_countdown = 0;
+  // The disturbance at this period's RK4 stage times ([0] is d(t)); the next period's is filled
+  // right after the plant step, off the controller-plant dependency chain.
+  const StageDisturbance* dg = cfg.reference_plant ? nullptr : grid.fill(0.0);
   for (std::uint64_t k = 0; k < ticks; ++k) {
     const double t = double(k) * period;
     inject_fault(cfg.fault, t, task, plant);
@@ -131,8 +134,6 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     const hal::ActuatorCommand& cmd = hal.last_command();
     const hal::TelemetryRecord& rec = hal.last_telemetry();
     const PlantState& x = plant.state();
-    // The disturbance at this period's RK4 stage times; [0] is d(t).
-    const StageDisturbance* dg = cfg.reference_plant ? nullptr : grid.fill(t);
     const Disturbance d = dg ? disturbance_of(dg[0]) : dist(t);
 
     std::array<double, 3> ep, ea;
@@ -185,19 +186,22 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     }
 
     std::array<double, 4> u, w;
+    double z = 0;  // 0 while the commands are finite (as finite_state)
     for (int i = 0; i < 4; ++i) {
       u[i] = cmd.u[i];
       w[i] = cmd.rotor_rad_s[i];
-      sum.commands_finite = sum.commands_finite && std::isfinite(u[i]) && std::isfinite(w[i]);
+      z += 0.0 * u[i] + 0.0 * w[i];
     }
+    sum.commands_finite = sum.commands_finite && z == 0;
     const bool armed_mode = rec.mode == std::uint8_t(app::FlightMode::Armed);
     if (armed_mode && t >= cfg.fault.start_s) sum.max_error_m = std::max(sum.max_error_m, en);
     if (t >= cfg.duration_s - 2.0) sum.final_error_m = std::max(sum.final_error_m, en);
     sum.max_tilt_rad = std::max({sum.max_tilt_rad, std::fabs(x.euler[0]), std::fabs(x.euler[1])});
     plant.set_command(u, w);
-    if (dg)
+    if (dg) {
       plant.advance(h, substeps, dg);
-    else
+      if (k + 1 < ticks) grid.fill(double(k + 1) * period);
+    } else
       for (int j = 0; j < substeps; ++j) plant.step_reference(t + j * h, h, dist);
     hal.advance_tick();
 
