@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "qc/app/control_task.hpp"
 
@@ -203,4 +204,36 @@ TEST(ControlTask, OverrunsCounted) {
   t.arm();
   for (int k = 0; k < 7; ++k) t.tick();
   EXPECT_EQ(t.stats().overruns, 7u);
+}
+
+TEST(ControlTask, TelemetryEveryNthTickNeverOnAnOuterTick) {
+  // telemetry_divider = 10 with the outer loop every 4th tick (the flight image at 1 kHz): one
+  // record per 10 ticks, on ticks 1, 11, 21, ... (never a multiple of 4), each carrying its tick.
+  class RecordingHal final : public qc::hal::Hal {
+   public:
+    std::vector<std::uint32_t> ticks;
+    std::uint64_t micros() override { return 0; }
+    std::uint32_t cycle_count() override { return 0; }
+    void read_imu(qc::hal::ImuSample& s) override { s.fresh = true; }
+    void read_pose(qc::hal::PoseSample& s) override { s.fresh = true; }
+    void write_actuators(const qc::hal::ActuatorCommand&) override {}
+    void write_telemetry(const qc::hal::TelemetryRecord& r) override { ticks.push_back(r.tick); }
+    void kick_watchdog() override {}
+  } hal;
+  qc::app::TaskConfig cfg;
+  cfg.outer_divider = 4;
+  cfg.telemetry_divider = 10;
+  qc::app::ControlTask<float> task(hal, qc::flight_params<float>(), cfg);
+  task.arm();
+  for (int k = 0; k < 100; ++k) task.tick();
+  ASSERT_EQ(hal.ticks.size(), 10u);
+  for (std::size_t i = 0; i < hal.ticks.size(); ++i) {
+    EXPECT_EQ(hal.ticks[i], 10u * i + 1u);
+    EXPECT_NE(hal.ticks[i] % cfg.outer_divider, 0u);
+  }
+  // The default (1) records every tick, as the SIL needs.
+  hal.ticks.clear();
+  qc::app::ControlTask<float> every(hal, qc::flight_params<float>(), qc::app::TaskConfig{});
+  for (int k = 0; k < 7; ++k) every.tick();
+  EXPECT_EQ(hal.ticks.size(), 7u);
 }

@@ -126,7 +126,8 @@ template <class T> void ControlTask<T>::tick() {
   const std::uint32_t cycles = hal_.cycle_count() - c0;
   if (cycles > stats_.max_cycles) stats_.max_cycles = cycles;
   if (cfg_.cycle_budget != 0 && cycles > cfg_.cycle_budget) ++stats_.overruns;
-  publish(in, cycles);
+  const std::uint32_t n = cfg_.telemetry_divider;
+  if (n <= 1 || stats_.ticks % n == 1) publish(in, cycles);
   ++stats_.ticks;
 }
 

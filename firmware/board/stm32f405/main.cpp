@@ -103,6 +103,7 @@ int main() {
   tc.inner_rate_hz = float(bc.inner_rate_hz);
   tc.outer_divider = QC_FW_OUTER_DIVIDER;
   tc.cycle_budget = clk.sysclk_hz / bc.inner_rate_hz;
+  tc.telemetry_divider = bc.inner_rate_hz / 100u;  // 100 Hz frames at any inner rate
   // The task's hold times are in ticks (defaults for 1 kHz): keep them the same in milliseconds.
   const std::uint32_t ticks_per_ms = bc.inner_rate_hz / 1000u;
   tc.sample_hold_ticks *= ticks_per_ms;

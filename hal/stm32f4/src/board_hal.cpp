@@ -106,7 +106,6 @@ void Stm32Hal::write_actuators(const ActuatorCommand& cmd) {
 }
 
 void Stm32Hal::write_telemetry(const TelemetryRecord& rec) {
-  if (tick_++ % cfg_.telemetry_divider != 0) return;
   std::uint8_t frame[kTelemFrameSize];
   encode_telemetry_frame(rec, std::uint8_t(arming_.state()), frame);
   const std::uint32_t head = ring_head_, tail = ring_tail_;

@@ -175,6 +175,7 @@ __attribute__((noinline, used)) void bench_init(std::uint32_t arg) {
   // milliseconds; their per-tick cost does not depend on the thresholds, and the long failsafe
   // sequences of the sweep would otherwise need 16x the ticks at 16 kHz).
   cfg.cycle_budget = std::uint32_t(168e6f / inner_hz);
+  cfg.telemetry_divider = std::uint32_t(inner_hz) / 100u;  // as the flight image: 100 Hz records
   g_task = new (g_task_mem) Task(*g_hal, *g_params, cfg);
   g_blk = new (g_blocks_mem) Blocks{ndo_discretise(g_params->ndo_attitude, 1.0f / inner_hz),
                                     ndo_discretise(g_params->ndo_position, 1.0f / outer_hz),

@@ -1,7 +1,7 @@
 // ControlTask::tick() is the body of the inner-rate timer ISR. The same code runs on the board
 // and in the SIL: it only talks to the hardware through hal::Hal.
 //   read samples -> validate / estimate -> [every N-th tick] outer loop -> inner loop
-//   -> arming/failsafe gate -> actuators -> telemetry record -> timing statistics
+//   -> arming/failsafe gate -> actuators -> timing statistics -> [every N-th tick] telemetry record
 #pragma once
 #include <cstdint>
 
@@ -24,6 +24,10 @@ struct TaskConfig {
   float loc_rate_rad_s = 25.0f;      // ... or an Euler rate beyond this ...
   std::uint32_t loc_ticks = 50;      // ... for this many consecutive ticks
   float descend_thrust_ratio = 0.95f;  // Descend: U4 = ratio * g
+  // A telemetry record every N ticks (1: every tick, as the SIL's metrics need). With N > 1 it
+  // is built on the ticks with ticks % N == 1, which are never outer-loop ticks (the longest)
+  // unless N and outer_divider are coprime (the images: 10 and 4 at 1 kHz, 160 and 16 at 16 kHz).
+  std::uint32_t telemetry_divider = 1;
   FailsafeConfig failsafe{};
 };
 

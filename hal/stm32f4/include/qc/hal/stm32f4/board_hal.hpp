@@ -19,7 +19,6 @@ struct BoardConfig {
   std::uint32_t pose_timeout_ms = 100;      // no good frame for this long: link lost
   std::uint32_t crc_error_limit = 10;       // CRC errors within one pose timeout: link bad
   std::uint32_t imu_timeout_ms = 5;
-  std::uint32_t telemetry_divider = 10;     // one telemetry frame every N ticks (100 Hz)
   std::uint32_t watchdog_ms = 50;
   ArmingConfig arming{};
 };
@@ -73,7 +72,6 @@ class Stm32Hal final : public Hal {
   volatile std::uint32_t pose_seq_ = 0;
   std::uint32_t pose_seq_read_ = 0, pose_last_us_ = 0, crc_at_last_good_ = 0;
 
-  std::uint32_t tick_ = 0;
   std::uint32_t arming_us_ = 0;  // sub-millisecond remainder of the arming clock
   static constexpr std::uint32_t kTelemRing = 1024;  // power of two
   std::uint8_t ring_[kTelemRing] = {};
