@@ -29,3 +29,20 @@ TEST(Estimator, KinematicsFiniteAtGimbalLock) {
   const auto r = qc::body_to_euler_rates(qc::Vec3<float>(0, 1.5707964f, 0), qc::Vec3<float>(1, 1, 1), 0.1f);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(r(i)));
 }
+
+TEST(Estimator, SharedEulerTrigMatchesTheAngles) {
+  // The task computes the Euler sin/cos once per tick (set_tilt, then psi) and shares them
+  // between the kinematics and the thrust direction: the same values as from the angles.
+  using V = qc::Vec3<float>;
+  const V euler(0.35f, -0.8f, 2.9f), pqr(0.4f, -1.1f, 2.5f);
+  const qc::EulerTrig<float> t = qc::euler_trig(euler);
+  for (int i = 0; i < 3; ++i) {
+    const float s[3] = {t.sf, t.st, t.sp}, c[3] = {t.cf, t.ct, t.cp};
+    EXPECT_NEAR(s[i], std::sin(double(euler(i))), 5e-7);
+    EXPECT_NEAR(c[i], std::cos(double(euler(i))), 5e-7);
+  }
+  EXPECT_EQ(qc::body_to_euler_rates(t, pqr, 0.1f), qc::body_to_euler_rates(euler, pqr, 0.1f));
+  const V dir = qc::thrust_direction(t);
+  EXPECT_NEAR(dir.norm(), 1.0f, 1e-6f);
+  EXPECT_NEAR(dir(2), std::cos(0.35) * std::cos(-0.8), 1e-6);
+}

@@ -66,11 +66,14 @@ template <class T> void ControlTask<T>::update_estimate() {
       ++stats_.pose_faults;
     }
   }
-  x_.euler_rate = body_to_euler_rates(x_.euler, gyro_, est_.cos_theta_min);
+  set_tilt(trig_, x_.euler);
+  x_.euler_rate = body_to_euler_rates(trig_, gyro_, est_.cos_theta_min);
   if (!pose_ok && have_pose_) {  // between (or across missing) pose samples: IMU-only attitude
     x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, dt_);
     x_.pos += x_.vel * dt_;
+    set_tilt(trig_, x_.euler);  // the angles moved
   }
+  m::sincos(x_.euler(2), trig_.sp, trig_.cp);  // trig_ = euler_trig(x_.euler) from here on
   if (imu_age_ > 0 || pose_age_ > 0) ++stats_.stale_ticks;
 }
 
@@ -113,7 +116,7 @@ template <class T> void ControlTask<T>::tick() {
     ref_.pos += offset_;
     if (stats_.ticks % cfg_.outer_divider == 0) ctrl_.outer_step(x_, ref_);
   }
-  const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_);
+  const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_, trig_);
 
   cmd_.armed = mode == FlightMode::Armed || mode == FlightMode::Descend;
   for (int i = 0; i < 4; ++i) {

@@ -75,6 +75,7 @@ template <class T> class ControlTask {
   double period_s_;
   PhaseClock phase_clock_{};  // the trajectory phase from the tick count (no double per tick)
   State<T> x_{};
+  EulerTrig<T> trig_{};  // euler_trig(x_.euler), set by update_estimate
   Reference<T> ref_{};
   FailsafeState fs_{};
   T descend_yaw_ = T(0), descend_u4_ = T(0);

@@ -108,8 +108,11 @@ template <class T> class Controller {
   }
 
   // Command filter, attitude NDO (Eq.(3), i = 1..3), attitude law (NFTSMC: Eq.(13)-(15); or a
-  // baseline), mixer.
+  // baseline), mixer. trig = euler_trig(x.euler), when the caller has it already.
   const InnerOutput<T>& inner_step(const State<T>& x, const Reference<T>& ref) {
+    return inner_step(x, ref, euler_trig(x.euler));
+  }
+  const InnerOutput<T>& inner_step(const State<T>& x, const Reference<T>& ref, const EulerTrig<T>& trig) {
     InnerOutput<T>& o = st_.inner;
     const FilteredCommand<T> phi = command_filter_step(filter_, st_.filter_phi, st_.outer.thrust.phi_d);
     const FilteredCommand<T> theta =
@@ -150,7 +153,7 @@ template <class T> class Controller {
     o.u_applied = p_.ndo_input == NdoInput::Commanded ? o.u_cmd : modelled_u(o.mixer.rotor_speed);
 
     st_.u_att_applied = o.u_applied.template head<3>();
-    st_.v_sum += thrust_direction(x.euler) * o.u_applied(3);
+    st_.v_sum += thrust_direction(trig) * o.u_applied(3);
     ++st_.v_count;
     return o;
   }

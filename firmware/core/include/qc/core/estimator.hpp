@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "qc/core/math.hpp"
+#include "qc/core/model.hpp"
 #include "qc/core/types.hpp"
 
 namespace qc {
@@ -18,15 +19,21 @@ template <class T> struct EstimatorParams {
 };
 
 // W(phi, theta)^-1: Euler rates from body rates.
-template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<T>& pqr, T cos_theta_min) {
-  T sf, cf, st, ct;
-  m::sincos(euler(0), sf, cf);
-  m::sincos(euler(1), st, ct);
+// From the sin/cos of phi and theta (EulerTrig's sf, cf, st, ct; psi is not used).
+template <class T> Vec3<T> body_to_euler_rates(const EulerTrig<T>& trig, const Vec3<T>& pqr, T cos_theta_min) {
+  const T sf = trig.sf, cf = trig.cf, st = trig.st;
+  T ct = trig.ct;
   ct = ct >= T(0) ? (ct > cos_theta_min ? ct : cos_theta_min) : (ct < -cos_theta_min ? ct : -cos_theta_min);
   const T inv_ct = T(1) / ct;  // one division for tan(theta) and the psidot row
   const T tt = st * inv_ct;
   return Vec3<T>(pqr(0) + sf * tt * pqr(1) + cf * tt * pqr(2), cf * pqr(1) - sf * pqr(2),
                  (sf * pqr(1) + cf * pqr(2)) * inv_ct);
+}
+
+template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<T>& pqr, T cos_theta_min) {
+  EulerTrig<T> trig;
+  set_tilt(trig, euler);
+  return body_to_euler_rates(trig, pqr, cos_theta_min);
 }
 
 template <class T> bool all_finite(const Vec3<T>& v) {

@@ -53,13 +53,29 @@ template <class T> Vec3<T> position_drift(const ModelCoefficients<T>& c, const V
   return Vec3<T>(-c.a[7] * v(0), -c.a[8] * v(1), -c.g - c.a[9] * v(2));
 }
 
-// Eq.(2): [Ux Uy Uz] = thrust direction(phi, theta, psi) * U4, with the corrected x/y terms.
-template <class T> Vec3<T> thrust_direction(const Vec3<T>& euler) {
-  T sf, cf, st, ct, sp, cp;
-  m::sincos(euler(0), sf, cf);
-  m::sincos(euler(1), st, ct);
-  m::sincos(euler(2), sp, cp);
-  return Vec3<T>(cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct);
+// sin and cos of the Euler angles, computed once per tick and shared by the Euler-rate
+// kinematics and the thrust direction (each sincos is ~45 cycles on the M4).
+template <class T> struct EulerTrig {
+  T sf = T(0), cf = T(1), st = T(0), ct = T(1), sp = T(0), cp = T(1);  // phi, theta, psi
+};
+
+template <class T> void set_tilt(EulerTrig<T>& t, const Vec3<T>& euler) {  // phi and theta only
+  m::sincos(euler(0), t.sf, t.cf);
+  m::sincos(euler(1), t.st, t.ct);
 }
+
+template <class T> EulerTrig<T> euler_trig(const Vec3<T>& euler) {
+  EulerTrig<T> t;
+  set_tilt(t, euler);
+  m::sincos(euler(2), t.sp, t.cp);
+  return t;
+}
+
+// Eq.(2): [Ux Uy Uz] = thrust direction(phi, theta, psi) * U4, with the corrected x/y terms.
+template <class T> Vec3<T> thrust_direction(const EulerTrig<T>& t) {
+  return Vec3<T>(t.cf * t.st * t.cp + t.sf * t.sp, t.cf * t.st * t.sp - t.sf * t.cp, t.cf * t.ct);
+}
+
+template <class T> Vec3<T> thrust_direction(const Vec3<T>& euler) { return thrust_direction(euler_trig(euler)); }
 
 }  // namespace qc
