@@ -237,3 +237,53 @@ TEST(ControlTask, TelemetryEveryNthTickNeverOnAnOuterTick) {
   for (int k = 0; k < 7; ++k) every.tick();
   EXPECT_EQ(hal.ticks.size(), 7u);
 }
+
+TEST(ControlTask, ReferenceEvaluatedOnlyWhereReadGivesTheSameCommands) {
+  // With telemetry every 10th tick the task evaluates the trajectory only on outer-loop and
+  // telemetry ticks and holds the inner loop's yaw terms between them; with telemetry every tick
+  // it evaluates it every tick. The motor commands must be identical, tick by tick.
+  class MovingHal final : public qc::hal::Hal {
+   public:
+    qc::hal::ActuatorCommand last{};
+    std::uint64_t micros() override { return 0; }
+    std::uint32_t cycle_count() override { return 0; }
+    void read_imu(qc::hal::ImuSample& s) override {
+      s.fresh = true;
+      s.gyro[0] = 0.2f * std::sin(0.01f * float(k_));
+      s.gyro[2] = 0.1f;
+      s.accel[2] = 9.81f;
+    }
+    void read_pose(qc::hal::PoseSample& s) override {
+      s.fresh = k_ % 3 != 1;  // pose at 2/3 of the ticks (the first one too): the filter runs between
+      const float t = 1e-3f * float(k_);  // near the paper's helix, so no channel saturates
+      s.pos[0] = std::sin(t) + 0.01f;
+      s.pos[1] = std::cos(t);
+      s.pos[2] = 3.0f * t;
+      s.vel[0] = std::cos(t);
+      s.vel[1] = -std::sin(t);
+      s.vel[2] = 3.0f;
+      s.euler[2] = 1.0f;  // psi_d = pi/3: a small yaw error the yaw channel acts on
+      ++k_;
+    }
+    void write_actuators(const qc::hal::ActuatorCommand& c) override { last = c; }
+    void write_telemetry(const qc::hal::TelemetryRecord&) override {}
+    void kick_watchdog() override {}
+
+   private:
+    std::uint32_t k_ = 0;
+  } every_hal, decimated_hal;
+  qc::app::TaskConfig every_cfg, decimated_cfg;
+  decimated_cfg.telemetry_divider = 10;
+  qc::app::ControlTask<float> every(every_hal, qc::flight_params<float>(), every_cfg);
+  qc::app::ControlTask<float> decimated(decimated_hal, qc::flight_params<float>(), decimated_cfg);
+  every.arm();
+  decimated.arm();
+  for (int k = 0; k < 400; ++k) {
+    every.tick();
+    decimated.tick();
+    for (int i = 0; i < 4; ++i) ASSERT_EQ(every_hal.last.rotor_rad_s[i], decimated_hal.last.rotor_rad_s[i]) << k;
+  }
+  EXPECT_EQ(decimated.mode(), qc::app::FlightMode::Armed);  // flying all along, motors commanded
+  EXPECT_GT(decimated_hal.last.rotor_rad_s[0], 0.0f);
+  EXPECT_FALSE(decimated.controller().state().inner.mixer.saturation.roll_pitch);  // yaw reaches the rotors
+}

@@ -105,16 +105,26 @@ template <class T> void ControlTask<T>::tick() {
     descend_u4_ = clamp(T(cfg_.descend_thrust_ratio) * g - ctrl_.state().outer.d_hat(2), T(0.5) * g, g);
   }
 
+  const std::uint32_t n = cfg_.telemetry_divider;
+  const bool telemetry_tick = n <= 1 || stats_.ticks % n == 1;
   if (mode == FlightMode::Descend) {  // level, yaw held, fixed thrust; the position loop is off
     ref_ = Reference<T>{};
     ref_.yaw = descend_yaw_;
+    ref_is_mission_ = false;
     ctrl_.command_level(descend_u4_);
   } else {
-    // t in T: float keeps whole ticks exactly to 2^24 ticks, then rounds t by 6e-8 relative.
-    ref_ = trajectory_at_phase(ctrl_.params().trajectory, phase_at<T>(phase_clock_, stats_.ticks),
-                               T(stats_.ticks) * dt_);
-    ref_.pos += offset_;
-    if (stats_.ticks % cfg_.outer_divider == 0) ctrl_.outer_step(x_, ref_);
+    const bool outer_tick = stats_.ticks % cfg_.outer_divider == 0;
+    // The reference is evaluated where it is read: on outer-loop ticks (position terms) and
+    // telemetry ticks. Between them the inner loop reads only its yaw terms, which every
+    // trajectory here keeps constant (TrajectoryParams::yaw), so holding them is exact.
+    if (outer_tick || telemetry_tick || !ref_is_mission_) {
+      // t in T: float keeps whole ticks exactly to 2^24 ticks, then rounds t by 6e-8 relative.
+      ref_ = trajectory_at_phase(ctrl_.params().trajectory, phase_at<T>(phase_clock_, stats_.ticks),
+                                 T(stats_.ticks) * dt_);
+      ref_.pos += offset_;
+      ref_is_mission_ = true;
+    }
+    if (outer_tick) ctrl_.outer_step(x_, ref_);
   }
   const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_, trig_);
 
@@ -129,8 +139,7 @@ template <class T> void ControlTask<T>::tick() {
   const std::uint32_t cycles = hal_.cycle_count() - c0;
   if (cycles > stats_.max_cycles) stats_.max_cycles = cycles;
   if (cfg_.cycle_budget != 0 && cycles > cfg_.cycle_budget) ++stats_.overruns;
-  const std::uint32_t n = cfg_.telemetry_divider;
-  if (n <= 1 || stats_.ticks % n == 1) publish(in, cycles);
+  if (telemetry_tick) publish(in, cycles);
   ++stats_.ticks;
 }
 

@@ -77,6 +77,7 @@ template <class T> class ControlTask {
   State<T> x_{};
   EulerTrig<T> trig_{};  // euler_trig(x_.euler), set by update_estimate
   Reference<T> ref_{};
+  bool ref_is_mission_ = false;  // ref_ holds the trajectory (not the Descend reference)
   FailsafeState fs_{};
   T descend_yaw_ = T(0), descend_u4_ = T(0);
   Vec3<T> offset_ = zero3<T>();
