@@ -23,6 +23,17 @@ TEST(Estimator, PlausibilityRejectsNonFiniteAndOutOfRange) {
   EXPECT_TRUE(qc::pose_plausible(p, V(1, 2, 3), V(0, 0, 1), V(0.1f, 0.2f, 3.0f)));
   EXPECT_FALSE(qc::pose_plausible(p, V(1, 2, INFINITY), V(0, 0, 1), V(0, 0, 0)));
   EXPECT_FALSE(qc::pose_plausible(p, V(1, 2, 3), V(0, 0, 1), V(1.5f, 0, 0)));
+  // Every non-finite component of every vector is rejected (no separate finiteness pass).
+  for (int i = 0; i < 3; ++i) {
+    for (float bad : {NAN, INFINITY, -INFINITY}) {
+      V b = V(0.1f, 0.1f, 0.1f);
+      b(i) = bad;
+      EXPECT_FALSE(qc::gyro_plausible(p, b));
+      EXPECT_FALSE(qc::pose_plausible(p, b, V(0, 0, 1), V(0.1f, 0.2f, 3.0f)));
+      EXPECT_FALSE(qc::pose_plausible(p, V(1, 2, 3), b, V(0.1f, 0.2f, 3.0f)));
+      EXPECT_FALSE(qc::pose_plausible(p, V(1, 2, 3), V(0, 0, 1), b));
+    }
+  }
 }
 
 TEST(Estimator, KinematicsFiniteAtGimbalLock) {

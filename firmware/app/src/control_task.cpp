@@ -54,7 +54,8 @@ template <class T> void ControlTask<T>::update_estimate() {
   bool pose_ok = false;
   if (pose.fresh) {
     const Vec3<T> p = vec<T>(pose.pos), v = vec<T>(pose.vel), e = vec<T>(pose.euler);
-    const bool jump = have_pose_ && !((p - x_.pos).norm() <= T(cfg_.pose_gate_m));
+    const T gate = T(cfg_.pose_gate_m);
+    const bool jump = have_pose_ && !((p - x_.pos).squaredNorm() <= gate * gate);  // NaN: a jump
     if (pose_plausible(est_, p, v, e) && !jump) {
       x_.pos = p;
       x_.vel = v;

@@ -36,12 +36,10 @@ template <class T> Vec3<T> body_to_euler_rates(const Vec3<T>& euler, const Vec3<
   return body_to_euler_rates(trig, pqr, cos_theta_min);
 }
 
-template <class T> bool all_finite(const Vec3<T>& v) {
-  return std::isfinite(v(0)) && std::isfinite(v(1)) && std::isfinite(v(2));
-}
-
+// |v(i)| <= limit for every i, which also rejects NaN (every comparison with NaN is false) and
+// Inf when the limit is finite, as all of EstimatorParams' are: no separate finiteness pass.
 template <class T> bool within(const Vec3<T>& v, T limit) {
-  return all_finite(v) && v.cwiseAbs().maxCoeff() <= limit;
+  return std::fabs(v(0)) <= limit && std::fabs(v(1)) <= limit && std::fabs(v(2)) <= limit;
 }
 
 template <class T> bool gyro_plausible(const EstimatorParams<T>& p, const Vec3<T>& pqr) {
@@ -50,7 +48,7 @@ template <class T> bool gyro_plausible(const EstimatorParams<T>& p, const Vec3<T
 
 template <class T>
 bool pose_plausible(const EstimatorParams<T>& p, const Vec3<T>& pos, const Vec3<T>& vel, const Vec3<T>& euler) {
-  return within(pos, p.max_position) && within(vel, p.max_velocity) && all_finite(euler) &&
+  return within(pos, p.max_position) && within(vel, p.max_velocity) && std::isfinite(euler(2)) &&
          std::fabs(euler(0)) <= p.max_tilt && std::fabs(euler(1)) <= p.max_tilt;
 }
 
