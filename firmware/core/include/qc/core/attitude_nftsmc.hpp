@@ -76,8 +76,8 @@ template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
 // |edot|^(1-gamma) -> 1/max(edot_pow, edot_floor^(gamma-1)). R = num/den (Eq.(12)) and the
 // gain share one division.
 template <class T>
-QC_ALWAYS_INLINE T attitude_control_channel(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow, T drift,
-                           T ref_acc, T d_hat) {
+QC_ALWAYS_INLINE T attitude_control_channel(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow,
+                                            T drift, T ref_acc, T d_hat) {
   const T s_b = clamp(s, -c.s_limit, c.s_limit);
   const Fraction<T> r = reaching_law_fraction(c.reach, s_b);
   const T gain_den = r.den * std::max(edot_pow, c.floor_pow);
