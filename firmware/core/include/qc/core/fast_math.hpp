@@ -153,7 +153,7 @@ inline float fast_asin(float x) {
 // (pi/2)) by the magic-number addition (its low bits give the quadrant), r = a - q pi/2 by a
 // three-constant Cody-Waite split (the first two have trailing zeros: q c1, q c2 exact for
 // |q| < 2^13), |r| <= pi/4, then the minimax polynomials of Cephes' sinf/cosf on
-// [-pi/4, pi/4] (relative error about 3e-8 there). No branch.
+// [-pi/4, pi/4] (relative error about 3e-8 there). The quadrant is applied without a branch.
 QC_ALWAYS_INLINE void fast_sincos(float a, float& s, float& c) {
   a = std::fabs(a) <= 1e4f ? a : 0.0f;  // NaN/Inf/huge: defined, bounded
   const float t = a * 0.636619772f + detail::kRoundMagic;

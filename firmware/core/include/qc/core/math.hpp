@@ -13,9 +13,9 @@
 
 namespace qc {
 
-// The transcendental functions the laws call, one place to switch implementation.
-template <class T> T wrap_pi(T a);  // below
+template <class T> T wrap_pi(T a);  // below (m::sincos wraps first)
 
+// The transcendental functions the laws call, one place to switch implementation.
 namespace m {
 template <class T> inline T log2(T x) { return std::log2(x); }
 template <class T> inline T exp2(T y) { return std::exp2(y); }

@@ -37,7 +37,8 @@ template <class T> ThrustExtractionCoeffs<T> thrust_extraction_coeffs(const Thru
 // phi_d = atan2(a, sqrt(b^2 + Uz^2)), the same angle without asin's division and clamp.
 // Written into `out` (the controller's own record: no copy of the output per tick).
 template <class T>
-void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi, ThrustCommand<T>& QC_RESTRICT out) {
+void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi,
+                               ThrustCommand<T>& QC_RESTRICT out) {
   out.uz_floored = false;
   out.tilt_limited = false;
   T ux = std::isfinite(u(0)) ? u(0) : T(0);
