@@ -135,12 +135,21 @@ std::array<double, 4> Plant::applied_u(const PlantState& x) const {
           af_.kappa * (w2[0] + w2[1] + w2[2] + w2[3]) / af_.mass};
 }
 
-void Plant::resync_trig() {
+void Plant::store_trig(const double s[3], const double c[3]) {
   for (int i = 0; i < 3; ++i) {
-    trig_.s[i] = std::sin(x_.euler[i]);
-    trig_.c[i] = std::cos(x_.euler[i]);
+    trig_.s[i] = s[i];
+    trig_.c[i] = c[i];
   }
   trig_.at = x_.euler;
+}
+
+void Plant::resync_trig() {
+  double s[3], c[3];
+  for (int i = 0; i < 3; ++i) {
+    s[i] = std::sin(x_.euler[i]);
+    c[i] = std::cos(x_.euler[i]);
+  }
+  store_trig(s, c);
   steps_since_sync_ = 0;
 }
 
@@ -458,13 +467,8 @@ template <bool kQuad> void Plant::advance_sse2(const KernelSetup& ks, int n, con
   x_.pos = {P[0], P[1], Y[0]};
   x_.vel = {V[0], V[1], Y[1]};
   x_.rotor = {W01[0], W01[1], W23[0], W23[1]};
-  trig_.s[0] = S[0];
-  trig_.s[1] = S[1];
-  trig_.s[2] = T[1];
-  trig_.c[0] = C[0];
-  trig_.c[1] = C[1];
-  trig_.c[2] = T[0];
-  trig_.at = x_.euler;
+  const double s[3] = {S[0], S[1], T[1]}, c[3] = {C[0], C[1], T[0]};
+  store_trig(s, c);
 }
 
 #if QC_PLANT_AVX2
@@ -618,11 +622,8 @@ template <bool kQuad> QC_AVX2_INLINE void Plant::advance4(const KernelSetup& ks,
   x_.pos = {P[0], P[1], P[2]};
   x_.vel = {V[0], V[1], V[2]};
   x_.rotor = {W[0], W[1], W[2], W[3]};
-  for (int i = 0; i < 3; ++i) {
-    trig_.s[i] = S[i];
-    trig_.c[i] = C[i];
-  }
-  trig_.at = x_.euler;
+  const double s[3] = {S[0], S[1], S[2]}, c[3] = {C[0], C[1], C[2]};
+  store_trig(s, c);
 }
 
 // The four-lane kernel compiled twice: for AVX2 (16 vector registers) and, where the CPU has

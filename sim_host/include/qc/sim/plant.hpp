@@ -98,6 +98,7 @@ class Plant {
   template <bool kQuad> void advance_avx512vl(const KernelSetup& ks, int n, const StageDisturbance* grid);
   template <bool kQuad> void advance4(const KernelSetup& ks, int n, const StageDisturbance* grid);
   void resync_trig();
+  void store_trig(const double s[3], const double c[3]);  // the cache, valid for x_.euler
   bool trig_valid() const { return trig_.at == x_.euler; }
   void current_trig(double s[3], double c[3]) const;  // cache if valid, libm otherwise
   PlantState derivative_reference(const PlantState& x, const Disturbance& d) const;
