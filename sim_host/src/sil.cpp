@@ -52,12 +52,12 @@ double wrap_2pi_remainder(double x) {
   return std::fabs(x) <= 0.5 * two_pi ? x : std::remainder(x, two_pi);
 }
 
-// Finiteness tests without a branch per value: 0 x is +-0 for a finite x and NaN for an infinite
-// or NaN one, so a sum of such products is 0 exactly when every x is finite.
 bool finite_state(const PlantState& x) {
-  double z = 0;
-  for (int i = 0; i < 3; ++i) z += (0.0 * x.euler[i] + 0.0 * x.rate[i]) + (0.0 * x.pos[i] + 0.0 * x.vel[i]);
-  return z == 0;
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(x.euler[i]) || !std::isfinite(x.rate[i]) || !std::isfinite(x.pos[i]) ||
+        !std::isfinite(x.vel[i]))
+      return false;
+  return true;
 }
 
 template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& sink) {
@@ -186,13 +186,11 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
     }
 
     std::array<double, 4> u, w;
-    double z = 0;  // 0 while the commands are finite (as finite_state)
     for (int i = 0; i < 4; ++i) {
       u[i] = cmd.u[i];
       w[i] = cmd.rotor_rad_s[i];
-      z += 0.0 * u[i] + 0.0 * w[i];
+      sum.commands_finite = sum.commands_finite && std::isfinite(u[i]) && std::isfinite(w[i]);
     }
-    sum.commands_finite = sum.commands_finite && z == 0;
     const bool armed_mode = rec.mode == std::uint8_t(app::FlightMode::Armed);
     if (armed_mode && t >= cfg.fault.start_s) sum.max_error_m = std::max(sum.max_error_m, en);
     if (t >= cfg.duration_s - 2.0) sum.final_error_m = std::max(sum.final_error_m, en);

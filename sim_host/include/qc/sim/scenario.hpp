@@ -48,7 +48,8 @@ class DisturbanceModel {
 // the next the same way and re-taken from libm every kResyncFills calls and whenever t is not the
 // previous call's t + n h (to 1e-6 h); the random part is indexed with the same time expressions as
 // the stage times of the reference step (t + j h + h/2, t + j h + h), so no stage can land in a
-// different hold interval.
+// different hold interval. The returned table is the grid's own buffer (the same pointer every
+// call): the next fill overwrites it.
 class DisturbanceGrid {
  public:
   static constexpr int kResyncFills = 64;
