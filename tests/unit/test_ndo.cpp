@@ -116,3 +116,14 @@ TEST(Ndo, NonFiniteInputGivesFiniteEstimate) {
   const auto d = qc::ndo_update(c, st, Vec3<float>(nan, INFINITY, 1), kZero, Vec3<float>(nan, 0, 0));
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isfinite(d(i)));
 }
+
+// Eq.(3): d_hat = Z + L X2, with Z the observer state ndo_observer_state reports.
+TEST(Ndo, ObserverStateIsEstimateLessGainTimesX2) {
+  const qc::NdoCoeffs<double> c = qc::ndo_discretise(qc::NdoParams<double>{}, 1e-3);
+  qc::NdoState<double> st;
+  const Vec3<double> f(0.1, -0.2, 0.3), u(1.0, 2.0, -1.0);
+  for (int k = 0; k < 5; ++k) qc::ndo_update(c, st, Vec3<double>(0.5 * k, -0.25 * k, 2.0), f, u);
+  const Vec3<double> z = qc::ndo_observer_state(c, st);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(z(i) + c.gain(i) * st.x2_prev(i), st.d_hat(i), 1e-12);
+  EXPECT_NEAR(z(0), st.d_hat(0) - 15.0 * 2.0, 1e-12);  // X2(0) = 0.5 * 4, L = 15
+}

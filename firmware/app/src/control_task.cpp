@@ -15,10 +15,10 @@ template <class T>
 ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskConfig& cfg)
     : hal_(hal),
       cfg_(cfg),
-      ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)),
       dt_(T(1) / T(cfg.inner_rate_hz)),
       period_s_(1.0 / double(cfg.inner_rate_hz)),
-      phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))) {}
+      phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))),
+      ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {}
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
 // estimate (attitude by the Euler rates, position by the velocity) for a bounded time.

@@ -69,7 +69,6 @@ template <class T> class ControlTask {
 
   hal::Hal& hal_;
   TaskConfig cfg_;
-  Controller<T> ctrl_;
   EstimatorParams<T> est_{};
   T dt_;
   double period_s_;
@@ -94,6 +93,7 @@ template <class T> class ControlTask {
   hal::PoseSample pose_in_{};
   hal::ActuatorCommand cmd_{};
   hal::TelemetryRecord rec_{};
+  Controller<T> ctrl_;  // last: the task's per-tick members above stay within VLDR/VSTR's 1020-byte offset
 };
 
 extern template class ControlTask<float>;

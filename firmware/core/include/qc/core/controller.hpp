@@ -43,8 +43,7 @@ template <class T> struct ControllerState {
 template <class T> class Controller {
  public:
   Controller(const Params<T>& params, T inner_rate_hz, T outer_rate_hz)
-      : p_(params),
-        model_(model_coefficients(params.airframe)),
+      : model_(model_coefficients(params.airframe)),
         mixer_(mixer_coefficients(params.airframe)),
         inner_dt_(T(1) / inner_rate_hz),
         outer_dt_(T(1) / outer_rate_hz),
@@ -56,7 +55,8 @@ template <class T> class Controller {
         thrust_(thrust_extraction_coeffs(params.thrust)),
         motor_alpha_(params.airframe.motor_time_constant > T(0)
                          ? T(1) - std::exp(-T(1) / (inner_rate_hz * params.airframe.motor_time_constant))
-                         : T(1)) {
+                         : T(1)),
+        p_(params) {
     reset();
   }
 
@@ -191,7 +191,6 @@ template <class T> class Controller {
     return rotor_squares_to_u(mixer_, Vec4<T>(w_mid.cwiseProduct(w_mid)));
   }
 
-  Params<T> p_;
   ModelCoefficients<T> model_;
   MixerCoeffs<T> mixer_;
   T inner_dt_, outer_dt_;
@@ -202,6 +201,7 @@ template <class T> class Controller {
   ThrustExtractionCoeffs<T> thrust_;
   T motor_alpha_;
   ControllerState<T> st_;
+  Params<T> p_;  // last: the per-tick records above stay within VLDR/VSTR's 1020-byte offset
 };
 
 }  // namespace qc

@@ -6,7 +6,8 @@
 //   d_hat(k) = a d_hat(k-1) + (1 - a) [ (X2(k) - X2(k-1))/h - (f(k-1) + f(k))/2 - U(k-1) ],
 //   a = exp(-L h), computed once when the period is set (no transcendental call per step).
 // Forward Euler, or holding L X2 constant over the period, leaves a bias ~ L h X2'/2 that this
-// form removes (tests/unit/test_ndo.cpp measures both). Z = d_hat - L X2 is kept for reference.
+// form removes (tests/unit/test_ndo.cpp measures both). Eq.(3)'s own state Z = d_hat - L X2 is
+// not needed per step: ndo_observer_state gives it on demand.
 #pragma once
 #include <cmath>
 
@@ -30,7 +31,6 @@ template <class T> struct NdoCoeffs {
 
 template <class T> struct NdoState {
   Vec3<T> d_hat = zero3<T>();
-  Vec3<T> z = zero3<T>();  // Eq.(3)'s observer state, d_hat - L X2
   Vec3<T> x2_prev = zero3<T>();  // X2 and f(X2) at the start of the period just ended
   Vec3<T> f_prev = zero3<T>();
   bool started = false;
@@ -77,8 +77,12 @@ Vec3<T> ndo_update(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, const Vec
       if (!std::isfinite(f(i))) st.f_prev(i) = T(0);
     }
   }
-  st.z = st.d_hat - c.gain.cwiseProduct(st.x2_prev);
   return st.d_hat;
+}
+
+// Eq.(3)'s observer state Z = d_hat - L X2 at the last sample (X2 non-finite elements as 0).
+template <class T> Vec3<T> ndo_observer_state(const NdoCoeffs<T>& c, const NdoState<T>& st) {
+  return st.d_hat - c.gain.cwiseProduct(st.x2_prev);
 }
 
 }  // namespace qc
