@@ -6,6 +6,7 @@
 #include <random>
 
 #include "qc/core/fast_math.hpp"
+#include "qc/core/math.hpp"
 
 namespace f = qc::fast;
 
@@ -111,6 +112,15 @@ TEST(FastMath, Exp2InRangeOverItsWholeDomain) {
   EXPECT_EQ(f::fast_exp2_in_range(0.0f), 1.0f);
   EXPECT_EQ(f::fast_exp2_in_range(-3.0f), 0.125f);
   EXPECT_TRUE(std::isnan(f::fast_exp2_in_range(NAN)) || !std::isfinite(f::fast_exp2_in_range(NAN)));
+}
+
+TEST(FastMath, Exp2In64thsIsExp2OfTheScaledArgument) {
+  // exp2_64ths(64 y) == exp2_in_range(y) bit for bit: 64 y is an exact scaling (fast and libm).
+  for (int i = -1000; i <= 1000; ++i) {
+    const float y = 0.1234567f * float(i);
+    EXPECT_EQ(f::fast_exp2_64ths(64.0f * y), f::fast_exp2_in_range(y)) << y;
+    EXPECT_EQ(qc::m::exp2_64ths<double>(64.0 * double(y)), std::exp2(double(y))) << y;
+  }
 }
 
 TEST(FastMath, SinCosQuadrantsAndSigns) {

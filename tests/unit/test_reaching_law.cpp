@@ -70,12 +70,12 @@ TEST(ReachingLaw, CoefficientRangesKeepEveryExponentialInRange) {
   p.c1 = 500.0f;
   p.c2 = 0.0f;
   const auto c = qc::reaching_law_coeffs(p);
-  EXPECT_EQ(c.alpha, 2.0f);
-  EXPECT_EQ(c.beta, 0.0f);
-  EXPECT_NEAR(c.c1_log2e, 80.0f * 1.4426950f, 1e-3f);
+  EXPECT_EQ(c.alpha_64, 64.0f * 2.0f);  // the exponents are stored times 64 (exp2_64ths)
+  EXPECT_EQ(c.beta_64, 0.0f);
+  EXPECT_NEAR(c.c1_log2e_64, 64.0f * 80.0f * 1.4426950f, 0.1f);
   for (float s : {-1e3f, -1.0f, -1e-20f, 0.0f, 1e-20f, 0.5f, 1.0f, 40.0f, 1e3f}) {
     EXPECT_TRUE(std::isfinite(qc::reaching_law(c, s))) << s;
     EXPECT_TRUE(std::isfinite(qc::reaching_law(qc::reaching_law_coeffs(qc::ReachingLawParams<float>{}), s))) << s;
   }
-  EXPECT_EQ(qc::reaching_law(c, NAN) == qc::reaching_law(c, NAN), false || true);  // defined (no trap)
+  EXPECT_EQ(qc::reaching_law(c, NAN), 0.0f);  // sgn(NaN) = 0: a defined, zero reaching term
 }

@@ -27,6 +27,7 @@ template <class T> struct AttitudeNftsmcCoeffs {
   Vec3<T> lambda, rho;
   Vec3<T> inv_lambda_gamma;  // 1/(lambda gamma)
   T gamma_minus_1;
+  T gamma_minus_1_64;        // 64 (gamma - 1), the exponent attitude_edot_power takes
   T floor_pow;               // edot_floor^(gamma-1): the guard on the shared power
   ReachingLawCoeffs<T> reach;
   T s_limit, output_limit;
@@ -38,6 +39,7 @@ template <class T> AttitudeNftsmcCoeffs<T> attitude_nftsmc_coeffs(const Attitude
   c.rho = p.rho;
   for (int i = 0; i < 3; ++i) c.inv_lambda_gamma(i) = T(1) / (p.lambda(i) * p.gamma);
   c.gamma_minus_1 = clamp(p.gamma - T(1), T(0), T(0.99));  // 1 <= gamma < 2: see attitude_edot_power
+  c.gamma_minus_1_64 = T(64) * c.gamma_minus_1;
   c.floor_pow = p.edot_floor > T(0) ? std::pow(p.edot_floor, c.gamma_minus_1) : T(0);
   c.reach = reaching_law_coeffs(p.reach);
   c.s_limit = clamp(p.s_limit, T(0), T(1e18));  // reaching_law_fraction takes |s| <= 2^60
@@ -56,8 +58,9 @@ template <class T> struct AttitudeLawOutput {
 // |edot|^(gamma-1): the one power Eq.(11) and Eq.(13) share
 // (|edot|^gamma sgn(edot) = edot |edot|^(gamma-1), |edot|^(1-gamma) = 1/|edot|^(gamma-1)).
 // gamma - 1 in [0, 0.99] and log2_abs in [-60, 128] keep the exp2 argument in range.
-template <class T> T attitude_edot_power(T edot, T gamma_minus_1) {
-  return m::exp2_in_range(gamma_minus_1 * log2_abs(edot));
+// Takes gamma_minus_1_64 = 64 (gamma - 1) (see fast_exp2_64ths: bit-identical, one multiply less).
+template <class T> T attitude_edot_power(T edot, T gamma_minus_1_64) {
+  return m::exp2_64ths(gamma_minus_1_64 * log2_abs(edot));
 }
 
 // Eq.(11): s = e + lambda |edot|^gamma sgn(edot), given edot_pow = |edot|^(gamma-1).
@@ -67,7 +70,7 @@ template <class T> T attitude_sliding_surface_from_power(T e, T edot, T lambda, 
 
 template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
   return attitude_sliding_surface_from_power(e, edot, lambda,
-                                             attitude_edot_power(edot, clamp(gamma - T(1), T(0), T(0.99))));
+                                             attitude_edot_power(edot, T(64) * clamp(gamma - T(1), T(0), T(0.99))));
 }
 
 // Eq.(13)-(15), channel i:
@@ -93,7 +96,7 @@ T attitude_control_channel(const AttitudeNftsmcParams<T>& p, T lambda, T rho, T 
   one.lambda(0) = lambda;
   one.rho(0) = rho;
   const AttitudeNftsmcCoeffs<T> c = attitude_nftsmc_coeffs(one);
-  return attitude_control_channel(c, 0, s, edot, attitude_edot_power(edot, c.gamma_minus_1), drift, ref_acc,
+  return attitude_control_channel(c, 0, s, edot, attitude_edot_power(edot, c.gamma_minus_1_64), drift, ref_acc,
                                   d_hat);
 }
 
@@ -107,7 +110,7 @@ void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, con
   for (int i = 0; i < 3; ++i) {
     const T e = attitude_angle_error<T>(angle, ref.angle, i);
     const T edot = rate(i) - ref.rate(i);
-    const T edot_pow = attitude_edot_power(edot, c.gamma_minus_1);
+    const T edot_pow = attitude_edot_power(edot, c.gamma_minus_1_64);
     out.e(i) = e;
     out.edot(i) = edot;
     out.s(i) = attitude_sliding_surface_from_power(e, edot, c.lambda(i), edot_pow);

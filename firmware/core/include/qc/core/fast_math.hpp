@@ -3,6 +3,7 @@
 // tests/unit/test_fast_math.cpp:
 //   fast_log2(x)          x > 0 normal         abs error <= 2e-7 + 6e-8 |log2 x| (result rounding)
 //   fast_exp2_in_range(y) y in [-126, 127]     rel error <= 3e-7 (no clamp: callers bound y)
+//   fast_exp2_64ths(z)    2^(z/64), z/64 in [-126, 127]: the same
 //   fast_exp2(y)          any y                the same, y clamped to [-126, 127] first
 //   fast_pow(x, r)        x >= 0, |r log2 x| <= 126  rel error <= 2e-6 + 2e-7 |r log2 x|
 //   fast_exp(x)           x in [-87, 88]       rel error <= 3e-7 + 7e-8 |x| (clamped outside)
@@ -95,8 +96,7 @@ QC_ALWAYS_INLINE float fast_log2(float x) {
 // table, e = n div 64 added to the entry's exponent field; 2^(r/64) to second order in r
 // leaves (r ln2/64)^3/6 < 3e-8. Precondition y in [-126, 127] (the callers' arguments are
 // bounded by construction; NaN gives NaN); fast_exp2 below clamps first.
-QC_ALWAYS_INLINE float fast_exp2_in_range(float y) {
-  const float z = y * 64.0f;
+QC_ALWAYS_INLINE float fast_exp2_64ths(float z) {  // 2^(z/64), z = 64 y in [-8064, 8128]
   const float t = z + detail::kRoundMagic;
   const std::uint32_t n_bits = detail::bits(t);  // 0x4B400000 + n: low bits are n (two's complement)
   const float r = z - (t - detail::kRoundMagic);
@@ -105,6 +105,10 @@ QC_ALWAYS_INLINE float fast_exp2_in_range(float y) {
   const std::uint32_t scale = detail::bits(detail::kExp2Table.e[n_bits & 63u]) + ((n_bits << 17) & 0xFF800000u);
   return detail::from_bits(scale) * er;
 }
+
+// Callers whose exponent is r x with r fixed at configuration pass (64 r) x to fast_exp2_64ths
+// and save the multiply; 64 r and (64 r) x are exact scalings, so the result is bit-identical.
+QC_ALWAYS_INLINE float fast_exp2_in_range(float y) { return fast_exp2_64ths(y * 64.0f); }
 
 inline float fast_exp2(float y) {
   return fast_exp2_in_range(y < -126.0f ? -126.0f : (y > 127.0f ? 127.0f : y));

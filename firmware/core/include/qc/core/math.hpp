@@ -20,6 +20,7 @@ namespace m {
 template <class T> inline T log2(T x) { return std::log2(x); }
 template <class T> inline T exp2(T y) { return std::exp2(y); }
 template <class T> inline T exp2_in_range(T y) { return std::exp2(y); }  // y in [-126, 127]
+template <class T> inline T exp2_64ths(T z) { return std::exp2(z * T(0.015625)); }  // 2^(z/64), exact scaling
 template <class T> inline T atan2(T y, T x) { return std::atan2(y, x); }
 // Any angle: libm's argument reduction is unbounded in time for large |a| (newlib's sinf takes
 // ~3.8k cycles beyond ~200 rad), so the angle is wrapped first; the fast kernel reduces its
@@ -33,6 +34,7 @@ template <class T> inline void sincos(T a, T& s, T& c) {
 inline float log2(float x) { return fast::fast_log2(x); }
 inline float exp2(float y) { return fast::fast_exp2(y); }
 inline float exp2_in_range(float y) { return fast::fast_exp2_in_range(y); }
+inline float exp2_64ths(float z) { return fast::fast_exp2_64ths(z); }
 inline float atan2(float y, float x) { return fast::fast_atan2(y, x); }
 inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
 #endif

@@ -19,9 +19,10 @@ template <class T> struct ReachingLawParams {
 // laws bound s far below), and D = |s| - 1 capped at delta_max, where both exp(-c D) are below
 // 2^-126 already (an exact no-op on 1 + exp(-c D) in float and double).
 template <class T> struct ReachingLawCoeffs {
-  T two_k1, two_k2, alpha, beta;
-  T c1_log2e, c2_log2e;  // c1, c2 times log2(e): exp(-c D) = exp2(-c log2(e) D)
-  T delta_max;           // 126 / max(c1, c2) log2(e)
+  T two_k1, two_k2;
+  T alpha_64, beta_64;          // 64 alpha, 64 beta: |s|^alpha = exp2_64ths(64 alpha log2|s|)
+  T c1_log2e_64, c2_log2e_64;   // 64 c log2(e): exp(-c D) = exp2_64ths(-64 c log2(e) D)
+  T delta_max;                  // 126 / max(c1, c2) log2(e)
   T inv_width;           // 1/boundary_layer (0: sgn)
 };
 
@@ -30,11 +31,12 @@ template <class T> ReachingLawCoeffs<T> reaching_law_coeffs(const ReachingLawPar
   ReachingLawCoeffs<T> c;
   c.two_k1 = T(2) * p.k1;
   c.two_k2 = T(2) * p.k2;
-  c.alpha = clamp(p.alpha, T(0), T(2));
-  c.beta = clamp(p.beta, T(0), T(2));
-  c.c1_log2e = clamp(p.c1, T(0), T(80)) * log2e;
-  c.c2_log2e = clamp(p.c2, T(0), T(80)) * log2e;
-  const T c_max = c.c1_log2e > c.c2_log2e ? c.c1_log2e : c.c2_log2e;
+  c.alpha_64 = T(64) * clamp(p.alpha, T(0), T(2));
+  c.beta_64 = T(64) * clamp(p.beta, T(0), T(2));
+  const T c1_log2e = clamp(p.c1, T(0), T(80)) * log2e, c2_log2e = clamp(p.c2, T(0), T(80)) * log2e;
+  c.c1_log2e_64 = T(64) * c1_log2e;
+  c.c2_log2e_64 = T(64) * c2_log2e;
+  const T c_max = c1_log2e > c2_log2e ? c1_log2e : c2_log2e;
   c.delta_max = c_max > T(0) ? T(126) / c_max : T(1e30);
   c.inv_width = inverse_or_zero(p.boundary_layer);
   return c;
@@ -54,8 +56,8 @@ template <class T> QC_ALWAYS_INLINE Fraction<T> reaching_law_fraction(const Reac
   const T d = abs_s - T(1);
   const T delta = d < c.delta_max ? d : c.delta_max;  // NaN -> delta_max
   const T l = log2_abs(abs_s);                           // [-60, 60]
-  const T a = m::exp2_in_range(c.alpha * l), b = m::exp2_in_range(c.beta * l);
-  const T e1 = m::exp2_in_range(-c.c1_log2e * delta), e2 = m::exp2_in_range(-c.c2_log2e * delta);
+  const T a = m::exp2_64ths(c.alpha_64 * l), b = m::exp2_64ths(c.beta_64 * l);
+  const T e1 = m::exp2_64ths(-c.c1_log2e_64 * delta), e2 = m::exp2_64ths(-c.c2_log2e_64 * delta);
   const T sw = sat_inv(s, c.inv_width);
   return {-(c.two_k1 * a * (T(1) + e2) + c.two_k2 * e2 * b * (T(1) + e1)) * sw,
           (T(1) + e1) * (T(1) + e2)};
