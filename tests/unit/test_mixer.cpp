@@ -110,3 +110,28 @@ TEST(Mixer, YawScaleIsTheLargestThatFits) {
   }
   EXPECT_GT(cut, 100);  // the sweep does exercise the cut
 }
+
+TEST(Mixer, CollectiveShiftTouchesTheLimitWithoutClippingARotor) {
+  // Thrust beyond either end: the collective moves until the lowest (highest) rotor square sits
+  // exactly on its limit and no rotor is clipped, so roll, pitch and yaw are still met exactly.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> rp(-30, 30), yw(-40, 40), thrust(-20, 60);
+  int low = 0, high = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec4<double> u(rp(rng), rp(rng), yw(rng), thrust(rng));
+    const auto m = qc::mix(kMix, u);
+    if (m.saturation.roll_pitch || m.saturation.yaw) continue;
+    if (!m.saturation.thrust_low && !m.saturation.thrust_high) continue;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(m.u_achieved(i), u(i), 1e-6 * (1 + std::fabs(u(i)))) << k << " " << i;
+    const Vec4<double> n = m.rotor_speed.cwiseProduct(m.rotor_speed);
+    if (m.saturation.thrust_low) {
+      ++low;
+      EXPECT_NEAR(n.minCoeff(), kMix.n_min, 1e-9 * kMix.n_max) << k;
+    } else {
+      ++high;
+      EXPECT_NEAR(n.maxCoeff(), kMix.n_max, 1e-9 * kMix.n_max) << k;
+    }
+  }
+  EXPECT_GT(low, 100);
+  EXPECT_GT(high, 100);
+}

@@ -83,9 +83,13 @@ template <class T> void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, Mixer
     if (room < T(2) * std::fabs(y)) yaw_scale = room / (T(2) * std::fabs(y));
     if (yaw_scale < T(1)) out.saturation.yaw = true;
   }
-  const Vec4<T> diff = rp + yaw_scale * y * yaw_dir;
-  // 3. collective
-  const T lo = c.n_min - diff.minCoeff(), hi = c.n_max - diff.maxCoeff();
+  const T ay = yaw_scale * y;
+  const Vec4<T> diff = rp + ay * yaw_dir;
+  // 3. collective. diff = (-pq' - ay, -r' + ay, pq' - ay, r' + ay) with (r', pq') the scaled rp
+  // terms, so its extremes in closed form: max = max(|pq'| - ay, |r'| + ay),
+  // min = -max(|pq'| + ay, |r'| - ay) (the same floats as min/maxCoeff: each is one rounding).
+  const T sr = std::fabs(rp(3)), spq = std::fabs(rp(2));
+  const T lo = c.n_min + std::max(spq + ay, sr - ay), hi = c.n_max - std::max(spq - ay, sr + ay);
   if (collective < lo) {
     collective = lo;
     out.saturation.thrust_low = true;
