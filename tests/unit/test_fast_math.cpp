@@ -93,7 +93,7 @@ TEST(FastMath, SinCos) {
   sweep(200000, [](auto&, int i, int n) { return float(-6.2832 + 12.5664 * i / n); }, check);
   // Unwrapped angles over the whole domain: the kernel's own reduction (no wrap_pi first).
   sweep(400000, [](auto&, int i, int n) { return float(-1e4 + 2e4 * i / n); }, check);
-  EXPECT_LT(worst, 5e-7) << worst;
+  EXPECT_LT(worst, 1e-7) << worst;
   for (float bad : {INFINITY, -INFINITY, NAN, 2e4f}) {
     float s, c;
     f::fast_sincos(bad, s, c);
@@ -114,16 +114,23 @@ TEST(FastMath, Exp2InRangeOverItsWholeDomain) {
 }
 
 TEST(FastMath, SinCosQuadrantsAndSigns) {
-  // Each quadrant's (sin, cos) sign pattern, and the quadrant edges of the rounding.
+  // Each quadrant's (sin, cos) sign pattern, at its centre and edges.
+  const auto check = [](double x) {
+    const float a = float(x);
+    float s, c;
+    f::fast_sincos(a, s, c);
+    EXPECT_NEAR(s, std::sin(double(a)), 1e-7) << a;
+    EXPECT_NEAR(c, std::cos(double(a)), 1e-7) << a;
+  };
   for (int k = -8; k <= 8; ++k) {
-    for (double off : {-0.7853, -1e-6, 0.0, 1e-6, 0.7853}) {
-      const float a = float(k * 1.5707963267948966 + off);
-      float s, c;
-      f::fast_sincos(a, s, c);
-      EXPECT_NEAR(s, std::sin(double(a)), 5e-7) << a;
-      EXPECT_NEAR(c, std::cos(double(a)), 5e-7) << a;
-    }
+    for (double off : {-0.7853, -1e-6, 0.0, 1e-6, 0.7853}) check(k * 1.5707963267948966 + off);
   }
+  // The table's segment edges (a = (n + 1/2) pi/64, where the rounding picks n or n + 1) over
+  // more than a turn each way, and at the end of the domain.
+  for (int k = -200; k <= 200; ++k) {
+    for (double off : {-1e-6, 0.0, 1e-6}) check((k + 0.5) * (3.14159265358979323846 / 64) + off);
+  }
+  for (double x : {-1e4, -9999.99, 9999.99, 1e4}) check(x);
 }
 
 TEST(FastMath, TablesMatchLibm) {
@@ -135,5 +142,13 @@ TEST(FastMath, TablesMatchLibm) {
     EXPECT_EQ(e.inv_c, float(1.0 / c)) << i;
     EXPECT_EQ(e.log2_c, float(std::log2(c))) << i;
     EXPECT_EQ(f::detail::kExp2Table.e[i], float(std::exp2(double(i) / 64.0))) << i;
+  }
+  // sin(i pi/64): each entry is its first-quadrant mirror's libm value, and within half an ulp
+  // of sin(i pi/64) itself (so entry i + 32 is cos(i pi/64)).
+  for (int i = 0; i < 160; ++i) {
+    const int k = i % 64, m = k > 32 ? 64 - k : k;
+    const double mirror = std::sin(m * (3.14159265358979323846 / 64.0));
+    EXPECT_EQ(f::detail::kSinTable.e[i], float(i % 128 < 64 ? mirror : -mirror)) << i;
+    EXPECT_NEAR(f::detail::kSinTable.e[i], std::sin(i * (3.14159265358979323846 / 64.0)), 3e-8) << i;
   }
 }

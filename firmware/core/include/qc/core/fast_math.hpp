@@ -8,10 +8,11 @@
 //   fast_exp(x)           x in [-87, 88]       rel error <= 3e-7 + 7e-8 |x| (clamped outside)
 //   fast_atan2(y, x)      any finite y, x      abs error <= 4e-7 rad
 //   fast_asin(x)          x in [-1, 1] (clamped)  abs error <= 1e-6 rad
-//   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 5e-7 (0 beyond: NaN, Inf, huge)
+//   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 1e-7 (0 beyond: NaN, Inf, huge)
 // log2 and exp2 reduce by 64-entry tables (log2: the top six mantissa bits; exp2: n mod 64)
-// and then need only a degree-3 / degree-2 series; rounding to an integer is the magic-number
-// addition (x + 1.5 * 2^23), whose low mantissa bits are the integer.
+// and then need only a degree-3 / degree-2 series, sincos by a table of sin(i pi/64) and then
+// degree 3 / 2; rounding to an integer is the magic-number addition (x + 1.5 * 2^23), whose low
+// mantissa bits are the integer.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -34,9 +35,9 @@ inline float from_bits(std::uint32_t u) {
 }
 }  // namespace detail
 
-// log2 and exp2 reduce by 64-entry tables, computed at compile time (detail::make_*_table:
+// log2, exp2 and sincos reduce by tables computed at compile time (detail::make_*_table:
 // constexpr series in double, then rounded to float once; test_fast_math checks every entry
-// against libm). Entries are 16 bytes so an index is one shift.
+// against libm). log2 entries are 16 bytes so an index is one shift.
 namespace detail {
 struct Log2Entry {
   float c, inv_c, log2_c, pad;
@@ -72,8 +73,29 @@ constexpr Table<float, 64> make_exp2_table() {  // 2^(i/64)
   for (int i = 0; i < 64; ++i) t.e[i] = float(exp2_series(double(i) / 64.0));
   return t;
 }
+// sin x for |x| <= pi/2 by its Taylor series: 20 terms leave < 1e-30.
+constexpr double sin_series(double x) {
+  double sum = 0.0, term = x;
+  for (int k = 1; k <= 20; ++k) {
+    sum += term;
+    term *= -x * x / double(2 * k * (2 * k + 1));
+  }
+  return sum;
+}
+// sin(i pi/64) for i in [0, 160): a whole turn and a quarter more, so cos(i pi/64) is entry
+// i + 32. Each entry is its first-quadrant mirror's, so the symmetries hold exactly (sin pi = 0).
+constexpr Table<float, 160> make_sin_table() {
+  Table<float, 160> t{};
+  for (int i = 0; i < 160; ++i) {
+    const int k = i % 64, m = k > 32 ? 64 - k : k;  // sin(i pi/64) = +-sin(m pi/64)
+    const double v = sin_series(double(m) * (3.14159265358979323846 / 64.0));
+    t.e[i] = float(i % 128 < 64 ? v : -v);
+  }
+  return t;
+}
 inline constexpr Table<Log2Entry, 64> kLog2Table = make_log2_table();
 inline constexpr Table<float, 64> kExp2Table = make_exp2_table();
+inline constexpr Table<float, 160> kSinTable = make_sin_table();
 constexpr float kRoundMagic = 12582912.0f;  // 1.5 * 2^23: x + magic rounds x to an integer
 }  // namespace detail
 
@@ -149,26 +171,29 @@ inline float fast_asin(float x) {
   return fast_atan2(x, std::sqrt((1.0f - x) * (1.0f + x)));
 }
 
-// sin and cos together, for any |a| <= 1e4 rad (callers need not wrap first). q = round(a /
-// (pi/2)) by the magic-number addition (its low bits give the quadrant), r = a - q pi/2 by a
-// three-constant Cody-Waite split (the first two have trailing zeros: q c1, q c2 exact for
-// |q| < 2^13), |r| <= pi/4, then the minimax polynomials of Cephes' sinf/cosf on
-// [-pi/4, pi/4] (relative error about 3e-8 there). The quadrant is applied without a branch.
+// sin and cos together, for any |a| <= 1e4 rad (callers need not wrap first). a = n pi/64 + r:
+// q = n/32 is a / (pi/2) rounded to a multiple of 1/32 by the magic-number addition (t's last
+// mantissa bit is 1/32, so its low bits are n), and r = a - q pi/2 by a three-constant
+// Cody-Waite split of pi/2: 25/16 and 17/2048 have five significant bits, so q times either is
+// exact (|n| <= 203,718 < 2^19), and |q| times the third is < 0.03, so r is within 5e-9 of
+// exact; |r| <= 0.0254 (pi/128, and 2/pi's rounding in the product). sin and cos of n pi/64
+// come from the table (index n mod 128: no quadrant logic), then sin r = r - r^3/6 (error
+// < 1e-10), 1 - cos r = r^2/2 (error < 2e-8), and the angle-sum formulae are written as the
+// table value plus a small correction. Measured over every float |a| <= 1e4: 7.6e-8.
 QC_ALWAYS_INLINE void fast_sincos(float a, float& s, float& c) {
   a = std::fabs(a) <= 1e4f ? a : 0.0f;  // NaN/Inf/huge: defined, bounded
-  const float t = a * 0.636619772f + detail::kRoundMagic;
-  const float q = t - detail::kRoundMagic;
-  const float r = ((a - q * 1.5703125f) - q * 4.83751297e-4f) - q * 7.54978995e-8f;
+  constexpr float kMagic = 393216.0f;    // 1.5 * 2^18: rounds to a multiple of 2^-5
+  const float t = a * 0.636619772f + kMagic;  // 2/pi
+  const float q = t - kMagic;
+  // pi/2 = 25/16 + 17/2048 + (-4.45445e-6, the float nearest the rest)
+  const float r = ((a - q * 1.5625f) - q * 0.00830078125f) - q * -0x1.2aeef4p-18f;
+  const std::uint32_t n = detail::bits(t) & 127u;
+  const float sn = detail::kSinTable.e[n], cn = detail::kSinTable.e[n + 32];
   const float r2 = r * r;
-  const float sr = r + r * r2 * (-1.6666654611e-1f + r2 * (8.3321608736e-3f + r2 * -1.9515295891e-4f));
-  const float cr = 1.0f - 0.5f * r2 + r2 * r2 * (4.166664568298827e-2f + r2 * (-1.388731625493765e-3f + r2 * 2.443315711809948e-5f));
-  // Quadrant q: (s, c) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). The swap is a bit select
-  // on an all-ones mask, the signs a flip of the sign bit.
-  const std::uint32_t quadrant = detail::bits(t);
-  const std::uint32_t swap = 0u - (quadrant & 1u);
-  const std::uint32_t sb = detail::bits(sr), cb = detail::bits(cr);
-  s = detail::from_bits(((sb & ~swap) | (cb & swap)) ^ ((quadrant & 2u) << 30));
-  c = detail::from_bits(((cb & ~swap) | (sb & swap)) ^ (((quadrant + 1u) & 2u) << 30));
+  const float one_minus_cos_r = 0.5f * r2;
+  const float sin_r = r - r * (r2 * 0.166666667f);  // 1/6
+  s = sn + (cn * sin_r - sn * one_minus_cos_r);
+  c = cn - (sn * sin_r + cn * one_minus_cos_r);
 }
 
 }  // namespace qc::fast

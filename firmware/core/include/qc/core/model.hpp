@@ -54,7 +54,7 @@ template <class T> Vec3<T> position_drift(const ModelCoefficients<T>& c, const V
 }
 
 // sin and cos of the Euler angles, computed once per tick and shared by the Euler-rate
-// kinematics and the thrust direction (each sincos is ~45 cycles on the M4).
+// kinematics and the thrust direction (each sincos is ~53 pessimistic cycles on the M4).
 template <class T> struct EulerTrig {
   T sf = T(0), cf = T(1), st = T(0), ct = T(1), sp = T(0), cp = T(1);  // phi, theta, psi
 };
