@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <iterator>
 #include <random>
 
 #include "qc/core/math.hpp"
+#include "qc/core/types.hpp"
 #include "qc/core/trajectory.hpp"
 
 TEST(AbsPower, IntegerExponentsByMultiplicationAreExact) {
@@ -34,6 +37,36 @@ TEST(AbsPower, FractionalExponentMatchesPowInFloat) {
     }
   }
   EXPECT_LT(worst, 2e-6) << worst;
+}
+
+// exp2_in_range (|r| <= 126/128) drops exp2's clamp: r log2_abs(x) stays in [-126, 127] for
+// every float x, so the result must be bit for bit the clamped form's, at the extremes too
+// (FLT_MAX, Inf and NaN give log2_abs 128 / 128 / -60, 0 and denormals -60). Beyond the bound
+// the clamp is kept. eval3 (one dispatch for three elements) must equal eval element for element.
+TEST(AbsPower, Exp2InRangeIsBitIdenticalToTheClampedForm) {
+  const float xs[] = {0.0f, -0.0f, 1e-45f, -1.2e-38f, 8.7e-19f, 1e-10f, 0.3f, -1.0f, 7.5f, -1e20f,
+                      3.4028235e38f, -INFINITY, INFINITY, NAN};
+  for (float r : {2.0f / 3.0f, 0.984375f, -0.984375f, 0.5f, -0.3f, 0.9921875f, 1.5f, 2.5f, -2.0f, 9.5f}) {
+    const auto p = qc::abs_power(r);
+    ASSERT_EQ(p.whole, -1) << r;
+    EXPECT_EQ(p.exp2_in_range, std::fabs(r) <= 126.0f / 128.0f) << r;
+    for (float x : xs) {
+      const float clamped = qc::fast::fast_exp2(r * qc::log2_abs(x));
+      const float got = qc::eval(p, x);
+      EXPECT_EQ(std::memcmp(&got, &clamped, sizeof got), 0) << "r " << r << " x " << x << ": " << got << " vs " << clamped;
+    }
+  }
+  for (float r : {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f, 8.0f, 2.0f / 3.0f, 0.1f, 1.5f, 9.5f}) {
+    const auto p = qc::abs_power(r);
+    for (std::size_t i = 0; i + 2 < std::size(xs); ++i) {
+      const qc::Vec3<float> x(xs[i], xs[i + 1], xs[i + 2]);
+      const qc::Vec3<float> got = qc::eval3(p, x);
+      for (int k = 0; k < 3; ++k) {
+        const float want = qc::eval(p, x(k));
+        EXPECT_EQ(std::memcmp(&got(k), &want, sizeof want), 0) << "r " << r << " x " << x(k);
+      }
+    }
+  }
 }
 
 TEST(Log2Abs, FloorAndNonFinite) {

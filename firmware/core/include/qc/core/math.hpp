@@ -60,9 +60,12 @@ template <class T> inline T log2_abs(T x) {
 // |x|^r for an exponent fixed at configuration. An integer r in [0, 8] is evaluated by
 // repeated multiplication (exact, and no transcendental call: the paper's p = 5, q = 3), any
 // other r as exp2(r log2|x|). The laws share one AbsPower between a surface and its control.
+// |r| <= 126/128 keeps r log2_abs(x) (log2_abs in [-60, 128]) in [-126, 127] for every x: exp2
+// then needs no clamp (the clamp is the identity there, so the result is the same).
 template <class T> struct AbsPower {
   T r = T(1);
   int whole = 1;  // r as an integer in [0, 8], or -1
+  bool exp2_in_range = true;  // |r| <= 126/128
 };
 
 template <class T> AbsPower<T> abs_power(T r) {
@@ -70,23 +73,69 @@ template <class T> AbsPower<T> abs_power(T r) {
   p.r = r;
   const bool integer = r >= T(0) && r <= T(8) && T(int(r)) == r;
   p.whole = integer ? int(r) : -1;
+  p.exp2_in_range = std::fabs(r) <= T(126) / T(128);
   return p;
+}
+
+// a^N for a >= 0, N in [0, 8], by the products below (exact for N <= 2).
+template <int N, class T> inline T whole_power(T a) {
+  static_assert(N >= 0 && N <= 8);
+  const T a2 = a * a, a4 = a2 * a2;
+  if constexpr (N == 0) return T(1);
+  else if constexpr (N == 1) return a;
+  else if constexpr (N == 2) return a2;
+  else if constexpr (N == 3) return a2 * a;
+  else if constexpr (N == 4) return a4;
+  else if constexpr (N == 5) return a4 * a;
+  else if constexpr (N == 6) return a4 * a2;
+  else if constexpr (N == 7) return a4 * a2 * a;
+  else return a4 * a4;
+}
+
+template <class T> inline T fractional_power(const AbsPower<T>& p, T a) {
+  return p.exp2_in_range ? m::exp2_in_range(p.r * log2_abs(a)) : m::exp2(p.r * log2_abs(a));  // clamped: any r
 }
 
 template <class T> inline T eval(const AbsPower<T>& p, T x) {
   const T a = std::fabs(x);
-  const T a2 = a * a, a4 = a2 * a2;
   switch (p.whole) {
-    case 0: return T(1);
-    case 1: return a;
-    case 2: return a2;
-    case 3: return a2 * a;
-    case 4: return a4;
-    case 5: return a4 * a;
-    case 6: return a4 * a2;
-    case 7: return a4 * a2 * a;
-    case 8: return a4 * a4;
-    default: return m::exp2(p.r * log2_abs(a));  // clamped: any r
+    case 0: return whole_power<0>(a);
+    case 1: return whole_power<1>(a);
+    case 2: return whole_power<2>(a);
+    case 3: return whole_power<3>(a);
+    case 4: return whole_power<4>(a);
+    case 5: return whole_power<5>(a);
+    case 6: return whole_power<6>(a);
+    case 7: return whole_power<7>(a);
+    case 8: return whole_power<8>(a);
+    default: return fractional_power(p, a);
+  }
+}
+
+// eval for each element of a 3-vector, the exponent dispatched once for all three (a switch
+// per element costs a table branch each and reloads the log2/exp2 constants). Element for
+// element the same as eval(p, x(i)).
+template <int N, class V> inline V whole_power3(const V& x) {
+  return V(whole_power<N>(std::fabs(x(0))), whole_power<N>(std::fabs(x(1))), whole_power<N>(std::fabs(x(2))));
+}
+template <class T, class V> QC_ALWAYS_INLINE V eval3(const AbsPower<T>& p, const V& x) {
+  switch (p.whole) {
+    case 0: return whole_power3<0>(x);
+    case 1: return whole_power3<1>(x);
+    case 2: return whole_power3<2>(x);
+    case 3: return whole_power3<3>(x);
+    case 4: return whole_power3<4>(x);
+    case 5: return whole_power3<5>(x);
+    case 6: return whole_power3<6>(x);
+    case 7: return whole_power3<7>(x);
+    case 8: return whole_power3<8>(x);
+    default:
+      if (p.exp2_in_range) {
+        const T r = p.r;
+        return V(m::exp2_in_range(r * log2_abs(x(0))), m::exp2_in_range(r * log2_abs(x(1))),
+                 m::exp2_in_range(r * log2_abs(x(2))));
+      }
+      return V(m::exp2(p.r * log2_abs(x(0))), m::exp2(p.r * log2_abs(x(1))), m::exp2(p.r * log2_abs(x(2))));
   }
 }
 

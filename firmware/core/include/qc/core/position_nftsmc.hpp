@@ -119,13 +119,17 @@ void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const
   out.limited = false;
   for (int i = 0; i < 3; ++i) {
     const AxisError<T> err = position_axis_error(pos, vel, ref, i, c.eps_limit, c.epsdot_limit);
-    const T eps = err.e, epsdot = err.edot;
-    const T eps_pow = eval(c.eps_pow, eps), epsdot_pow = eval(c.epsdot_pow, epsdot);
-    out.e(i) = eps;
-    out.edot(i) = epsdot;
-    out.s(i) = position_sliding_surface_from_powers(eps, epsdot, c.v_eps(i), c.v_epsdot(i), eps_pow, epsdot_pow);
-    out.u(i) = position_control_axis(c, i, eps, epsdot, eps_pow, epsdot_pow, out.s(i), drift(i), ref.acc(i),
-                                     d_hat(i));
+    out.e(i) = err.e;
+    out.edot(i) = err.edot;
+  }
+  // The powers of all three axes first: each exponent's dispatch once (eval3).
+  const Vec3<T> eps_pow = eval3(c.eps_pow, out.e), epsdot_pow = eval3(c.epsdot_pow, out.edot);
+  for (int i = 0; i < 3; ++i) {
+    const T eps = out.e(i), epsdot = out.edot(i);
+    out.s(i) = position_sliding_surface_from_powers(eps, epsdot, c.v_eps(i), c.v_epsdot(i), eps_pow(i),
+                                                    epsdot_pow(i));
+    out.u(i) = position_control_axis(c, i, eps, epsdot, eps_pow(i), epsdot_pow(i), out.s(i), drift(i),
+                                     ref.acc(i), d_hat(i));
     out.limited = out.limited || !(std::fabs(out.u(i)) < c.output_limit(i));
   }
 }
