@@ -69,6 +69,28 @@ TEST(AbsPower, Exp2InRangeIsBitIdenticalToTheClampedForm) {
   }
 }
 
+// The controller averages the applied thrust over an outer period as v_sum * inverse_pow2(n)
+// when n is a power of two: bit for bit v_sum / n (also where the quotient is denormal).
+TEST(InversePow2, MultiplicationIsTheDivisionBitForBit) {
+  EXPECT_FALSE(qc::is_pow2(0));
+  EXPECT_FALSE(qc::is_pow2(3));
+  EXPECT_FALSE(qc::is_pow2(20));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> mant(-2.0f, 2.0f);
+  std::uniform_int_distribution<int> ex(-140, 127);
+  for (int k = 0; k < 32; ++k) {
+    const std::uint32_t n = std::uint32_t(1) << k;
+    ASSERT_TRUE(qc::is_pow2(n));
+    EXPECT_EQ(qc::inverse_pow2<float>(n), 1.0f / float(n)) << k;
+    EXPECT_EQ(qc::inverse_pow2<double>(n), 1.0 / double(n)) << k;
+    for (int i = 0; i < 2000; ++i) {
+      const float x = std::ldexp(mant(rng), ex(rng));
+      const float a = x * qc::inverse_pow2<float>(n), b = x / float(n);
+      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "n " << n << " x " << x;
+    }
+  }
+}
+
 TEST(Log2Abs, FloorAndNonFinite) {
   const double floor_log2 = -60.0;
   EXPECT_EQ(qc::log2_abs(0.0), floor_log2);

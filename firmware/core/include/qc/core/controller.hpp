@@ -74,7 +74,8 @@ template <class T> class Controller {
     // the last outer step there is none: a started NDO then takes the current command's vector;
     // a first NDO call ignores it (ndo_update starts at d_hat = 0).
     Vec3<T> v_applied = zero3<T>();
-    if (st_.v_count > 0) v_applied = st_.v_sum / T(st_.v_count);
+    if (is_pow2(st_.v_count)) v_applied = st_.v_sum * inverse_pow2<T>(st_.v_count);  // = v_sum / v_count
+    else if (st_.v_count > 0) v_applied = st_.v_sum / T(st_.v_count);
     else if (st_.ndo_position.started) v_applied = thrust_direction(x.euler) * st_.outer.thrust.u4;
     st_.v_sum = zero3<T>();
     st_.v_count = 0;

@@ -139,6 +139,16 @@ template <class T, class V> QC_ALWAYS_INLINE V eval3(const AbsPower<T>& p, const
   }
 }
 
+// 1/n for n a power of two (2^0 .. 2^31): exact, so x * inverse_pow2(n) is bit for bit x / n.
+// float by its exponent field (no division); other types by the division.
+template <class T> inline T inverse_pow2(std::uint32_t n) { return T(1) / T(n); }
+#if QC_FAST_MATH
+template <> inline float inverse_pow2<float>(std::uint32_t n) {
+  return fast::detail::from_bits(std::uint32_t(127 - __builtin_ctz(n)) << 23);
+}
+#endif
+inline bool is_pow2(std::uint32_t n) { return n != 0 && (n & (n - 1)) == 0; }
+
 // Remark 3: sat(s) = sgn(s) for |s| >= width, s/width inside. width <= 0 gives sgn(s).
 // Written on 1/width (precomputed by the callers that run every tick): 0 gives sgn(s).
 template <class T> inline T sat_inv(T s, T inv_width) {
