@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "qc/core/fast_math.hpp"
@@ -72,6 +73,30 @@ TEST(FastMath, Atan2AllQuadrants) {
   }
   EXPECT_LT(worst, 4e-7) << worst;
   EXPECT_EQ(f::fast_atan2(0.0f, 0.0f), 0.0f);
+}
+
+// fast_atan2_2 (Eq.(39)'s pair) is two fast_atan2 bit for bit: every quadrant, both swap
+// directions, zeros of either sign, (0, 0), Inf and NaN.
+TEST(FastMath, Atan2PairIsTwoAtan2BitForBit) {
+  const float special[] = {0.0f, -0.0f, 1e-40f, -3.0f, 2.5f, INFINITY, -INFINITY, NAN};
+  std::mt19937 rng(10);
+  std::uniform_real_distribution<double> ang(-3.14159, 3.14159), lr(-8, 8);
+  auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  auto check = [&](float y0, float x0, float y1, float x1) {
+    float a0, a1;
+    f::fast_atan2_2(y0, x0, y1, x1, a0, a1);
+    const float r0 = f::fast_atan2(y0, x0), r1 = f::fast_atan2(y1, x1);
+    EXPECT_TRUE(same(a0, r0) && same(a1, r1)) << y0 << " " << x0 << " " << y1 << " " << x1;
+  };
+  for (float y : special)
+    for (float x : special) {
+      check(y, x, x, y);
+      check(x, 1.0f, y, x);
+    }
+  for (int i = 0; i < 100000; ++i) {
+    const double a = ang(rng), b = ang(rng), r = std::pow(10.0, lr(rng)), q = std::pow(10.0, lr(rng));
+    check(float(r * std::sin(a)), float(r * std::cos(a)), float(q * std::sin(b)), float(q * std::cos(b)));
+  }
 }
 
 TEST(FastMath, Asin) {

@@ -122,22 +122,39 @@ inline float fast_exp(float x) { return fast_exp2(x * 1.44269504f); }
 
 // atan on [0, 1]: atan z = z P(z^2), P of degree 7 fitted (iteratively reweighted least
 // squares towards minimax, in double, then rounded to float): abs error 1.1e-7 in float.
-inline float atan_kernel(float z) {
+QC_ALWAYS_INLINE float atan_kernel(float z) {
   const float u = z * z;
   return z * (0x1.ffffeap-1f + u * (-0x1.554c3cp-2f + u * (0x1.98818p-3f + u * (-0x1.1cd988p-3f +
               u * (0x1.8af322p-4f + u * (-0x1.ca0c84p-5f + u * (0x1.66396cp-6f + u * -0x1.09bea2p-8f)))))));
 }
 
 // Reduction: |y/x| -> [0, 1] by swapping (one division), then the quadrant.
+namespace detail {
+QC_ALWAYS_INLINE float atan2_quadrant(float a, bool swap, float y, float x) {
+  if (swap) a = 1.57079633f - a;
+  if (x < 0.0f) a = 3.14159265f - a;
+  return y < 0.0f ? -a : a;
+}
+}  // namespace detail
+
 inline float fast_atan2(float y, float x) {
   const float ay = std::fabs(y), ax = std::fabs(x);
   if (!(ay > 0.0f) && !(ax > 0.0f)) return 0.0f;
   const bool swap = ay > ax;
   const float z = swap ? ax / ay : ay / ax;  // in [0, 1]
-  float a = atan_kernel(z);
-  if (swap) a = 1.57079633f - a;
-  if (x < 0.0f) a = 3.14159265f - a;
-  return y < 0.0f ? -a : a;
+  return detail::atan2_quadrant(atan_kernel(z), swap, y, x);
+}
+
+// Two fast_atan2 at once, bit for bit (Eq.(39) and the attitude filter need two each): the
+// same operations in one block, so the kernel's constants load once for both, and (0, 0) is a
+// select of 0 after the fact instead of an early return.
+QC_ALWAYS_INLINE void fast_atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1) {
+  const float ay0 = std::fabs(y0), ax0 = std::fabs(x0), ay1 = std::fabs(y1), ax1 = std::fabs(x1);
+  const bool swap0 = ay0 > ax0, swap1 = ay1 > ax1;
+  const float z0 = swap0 ? ax0 / ay0 : ay0 / ax0, z1 = swap1 ? ax1 / ay1 : ay1 / ax1;
+  const float k0 = atan_kernel(z0), k1 = atan_kernel(z1);
+  a0 = !(ay0 > 0.0f) && !(ax0 > 0.0f) ? 0.0f : detail::atan2_quadrant(k0, swap0, y0, x0);
+  a1 = !(ay1 > 0.0f) && !(ax1 > 0.0f) ? 0.0f : detail::atan2_quadrant(k1, swap1, y1, x1);
 }
 
 inline float fast_atan(float z) { return fast_atan2(z, 1.0f); }

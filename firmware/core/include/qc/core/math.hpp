@@ -21,6 +21,10 @@ template <class T> inline T log2(T x) { return std::log2(x); }
 template <class T> inline T exp2(T y) { return std::exp2(y); }
 template <class T> inline T exp2_in_range(T y) { return std::exp2(y); }  // y in [-126, 127]
 template <class T> inline T atan2(T y, T x) { return std::atan2(y, x); }
+template <class T> inline void atan2_2(T y0, T x0, T y1, T x1, T& a0, T& a1) {  // two atan2 at once
+  a0 = atan2(y0, x0);
+  a1 = atan2(y1, x1);
+}
 // Any angle: libm's argument reduction is unbounded in time for large |a| (newlib's sinf takes
 // ~3.8k cycles beyond ~200 rad), so the angle is wrapped first; the fast kernel reduces its
 // argument itself in bounded time.
@@ -34,6 +38,9 @@ inline float log2(float x) { return fast::fast_log2(x); }
 inline float exp2(float y) { return fast::fast_exp2(y); }
 inline float exp2_in_range(float y) { return fast::fast_exp2_in_range(y); }
 inline float atan2(float y, float x) { return fast::fast_atan2(y, x); }
+inline void atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1) {
+  fast::fast_atan2_2(y0, x0, y1, x1, a0, a1);
+}
 inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
 #endif
 }  // namespace m

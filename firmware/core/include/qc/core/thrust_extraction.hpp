@@ -64,13 +64,13 @@ void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>
     uz *= k;
     u4 = c.u4_max;
   }
+  out.u4 = u4;
+  out.u_used = Vec3<T>(ux, uy, uz);
   T sp, cp;
   m::sincos(psi, sp, cp);
   const T a = ux * sp - uy * cp, b = ux * cp + uy * sp;
-  out.u4 = u4;
-  out.phi_d = m::atan2(a, std::sqrt(b * b + uz * uz));
-  out.theta_d = m::atan2(b, uz);  // = atan(b/uz) since uz >= uz_min > 0
-  out.u_used = Vec3<T>(ux, uy, uz);
+  // phi_d = atan2(a, sqrt(b^2 + uz^2)), theta_d = atan2(b, uz) = atan(b/uz) since uz >= uz_min > 0.
+  m::atan2_2(a, std::sqrt(b * b + uz * uz), b, uz, out.phi_d, out.theta_d);
 }
 
 template <class T>
