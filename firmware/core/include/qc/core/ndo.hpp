@@ -50,9 +50,10 @@ template <class T> NdoCoeffs<T> ndo_discretise(const NdoParams<T>& p, T period_s
 
 // Eq.(3) over the period just ended (U: the input actually applied during it), evaluated at
 // the new sample X2(k). The first call starts at d_hat = 0. d_hat is bounded per channel; the
-// bound acts on the state itself, so the estimate cannot wind up beyond it.
+// bound acts on the state itself, so the estimate cannot wind up beyond it. Returns st.d_hat
+// (a reference: the caller copies it where it needs it, no by-value return through the stack).
 template <class T>
-Vec3<T> ndo_update(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, const Vec3<T>& x2, const Vec3<T>& f,
+const Vec3<T>& ndo_update(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, const Vec3<T>& x2, const Vec3<T>& f,
                    const Vec3<T>& u_applied_last) {
   if (st.started) {
     const Vec3<T> x2dot = (x2 - st.x2_prev) * c.rate;
