@@ -22,6 +22,10 @@ template <class T> inline T exp2(T y) { return std::exp2(y); }
 template <class T> inline T exp2_in_range(T y) { return std::exp2(y); }  // y in [-126, 127]
 template <class T> inline T exp2_64ths(T z) { return std::exp2(z * T(0.015625)); }  // 2^(z/64), exact scaling
 template <class T> inline T atan2(T y, T x) { return std::atan2(y, x); }
+template <class T> inline void atan2_2(T y0, T x0, T y1, T x1, T& a0, T& a1) {  // two atan2 at once
+  a0 = atan2(y0, x0);
+  a1 = atan2(y1, x1);
+}
 // Any angle: libm's argument reduction is unbounded in time for large |a| (newlib's sinf takes
 // ~3.8k cycles beyond ~200 rad), so the angle is wrapped first; the fast kernel reduces its
 // argument itself in bounded time.
@@ -36,6 +40,9 @@ inline float exp2(float y) { return fast::fast_exp2(y); }
 inline float exp2_in_range(float y) { return fast::fast_exp2_in_range(y); }
 inline float exp2_64ths(float z) { return fast::fast_exp2_64ths(z); }
 inline float atan2(float y, float x) { return fast::fast_atan2(y, x); }
+inline void atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1) {
+  fast::fast_atan2_2(y0, x0, y1, x1, a0, a1);
+}
 inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
 #endif
 }  // namespace m
@@ -62,9 +69,12 @@ template <class T> inline T log2_abs(T x) {
 // |x|^r for an exponent fixed at configuration. An integer r in [0, 8] is evaluated by
 // repeated multiplication (exact, and no transcendental call: the paper's p = 5, q = 3), any
 // other r as exp2(r log2|x|). The laws share one AbsPower between a surface and its control.
+// |r| <= 126/128 keeps r log2_abs(x) (log2_abs in [-60, 128]) in [-126, 127] for every x: exp2
+// then needs no clamp (the clamp is the identity there, so the result is the same).
 template <class T> struct AbsPower {
   T r = T(1);
   int whole = 1;  // r as an integer in [0, 8], or -1
+  bool exp2_in_range = true;  // |r| <= 126/128
 };
 
 template <class T> AbsPower<T> abs_power(T r) {
@@ -72,25 +82,81 @@ template <class T> AbsPower<T> abs_power(T r) {
   p.r = r;
   const bool integer = r >= T(0) && r <= T(8) && T(int(r)) == r;
   p.whole = integer ? int(r) : -1;
+  p.exp2_in_range = std::fabs(r) <= T(126) / T(128);
   return p;
+}
+
+// a^N for a >= 0, N in [0, 8], by the products below (exact for N <= 2).
+template <int N, class T> inline T whole_power(T a) {
+  static_assert(N >= 0 && N <= 8);
+  const T a2 = a * a, a4 = a2 * a2;
+  if constexpr (N == 0) return T(1);
+  else if constexpr (N == 1) return a;
+  else if constexpr (N == 2) return a2;
+  else if constexpr (N == 3) return a2 * a;
+  else if constexpr (N == 4) return a4;
+  else if constexpr (N == 5) return a4 * a;
+  else if constexpr (N == 6) return a4 * a2;
+  else if constexpr (N == 7) return a4 * a2 * a;
+  else return a4 * a4;
+}
+
+template <class T> inline T fractional_power(const AbsPower<T>& p, T a) {
+  return p.exp2_in_range ? m::exp2_in_range(p.r * log2_abs(a)) : m::exp2(p.r * log2_abs(a));  // clamped: any r
 }
 
 template <class T> inline T eval(const AbsPower<T>& p, T x) {
   const T a = std::fabs(x);
-  const T a2 = a * a, a4 = a2 * a2;
   switch (p.whole) {
-    case 0: return T(1);
-    case 1: return a;
-    case 2: return a2;
-    case 3: return a2 * a;
-    case 4: return a4;
-    case 5: return a4 * a;
-    case 6: return a4 * a2;
-    case 7: return a4 * a2 * a;
-    case 8: return a4 * a4;
-    default: return m::exp2(p.r * log2_abs(a));  // clamped: any r
+    case 0: return whole_power<0>(a);
+    case 1: return whole_power<1>(a);
+    case 2: return whole_power<2>(a);
+    case 3: return whole_power<3>(a);
+    case 4: return whole_power<4>(a);
+    case 5: return whole_power<5>(a);
+    case 6: return whole_power<6>(a);
+    case 7: return whole_power<7>(a);
+    case 8: return whole_power<8>(a);
+    default: return fractional_power(p, a);
   }
 }
+
+// eval for each element of a 3-vector, the exponent dispatched once for all three (a switch
+// per element costs a table branch each and reloads the log2/exp2 constants). Element for
+// element the same as eval(p, x(i)).
+template <int N, class V> inline V whole_power3(const V& x) {
+  return V(whole_power<N>(std::fabs(x(0))), whole_power<N>(std::fabs(x(1))), whole_power<N>(std::fabs(x(2))));
+}
+template <class T, class V> QC_ALWAYS_INLINE V eval3(const AbsPower<T>& p, const V& x) {
+  switch (p.whole) {
+    case 0: return whole_power3<0>(x);
+    case 1: return whole_power3<1>(x);
+    case 2: return whole_power3<2>(x);
+    case 3: return whole_power3<3>(x);
+    case 4: return whole_power3<4>(x);
+    case 5: return whole_power3<5>(x);
+    case 6: return whole_power3<6>(x);
+    case 7: return whole_power3<7>(x);
+    case 8: return whole_power3<8>(x);
+    default:
+      if (p.exp2_in_range) {
+        const T r = p.r;
+        return V(m::exp2_in_range(r * log2_abs(x(0))), m::exp2_in_range(r * log2_abs(x(1))),
+                 m::exp2_in_range(r * log2_abs(x(2))));
+      }
+      return V(m::exp2(p.r * log2_abs(x(0))), m::exp2(p.r * log2_abs(x(1))), m::exp2(p.r * log2_abs(x(2))));
+  }
+}
+
+// 1/n for n a power of two (2^0 .. 2^31): exact, so x * inverse_pow2(n) is bit for bit x / n.
+// float by its exponent field (no division); other types by the division.
+template <class T> inline T inverse_pow2(std::uint32_t n) { return T(1) / T(n); }
+#if QC_FAST_MATH
+template <> inline float inverse_pow2<float>(std::uint32_t n) {
+  return fast::detail::from_bits(std::uint32_t(127 - __builtin_ctz(n)) << 23);
+}
+#endif
+inline bool is_pow2(std::uint32_t n) { return n != 0 && (n & (n - 1)) == 0; }
 
 // Remark 3: sat(s) = sgn(s) for |s| >= width, s/width inside. width <= 0 gives sgn(s).
 // Written on 1/width (precomputed by the callers that run every tick): 0 gives sgn(s).
