@@ -19,8 +19,11 @@ template <class T> struct AttitudeFilterParams {
 
 // Roll and pitch from the specific force in body axes at rest: f = R^T [0 0 g] for ZYX angles,
 // fx = -g s_theta, fy = g s_phi c_theta, fz = g c_phi c_theta.
+// The two atan2 by m::atan2_2 (bit for bit two m::atan2: FastMath.Atan2PairIsTwoAtan2BitForBit).
 template <class T> Vec3<T> tilt_from_accel(const Vec3<T>& f) {
-  return Vec3<T>(m::atan2(f(1), f(2)), m::atan2(-f(0), std::sqrt(f(1) * f(1) + f(2) * f(2))), T(0));
+  T roll, pitch;
+  m::atan2_2(f(1), f(2), -f(0), std::sqrt(f(1) * f(1) + f(2) * f(2)), roll, pitch);
+  return Vec3<T>(roll, pitch, T(0));
 }
 
 // One period dt. Returns the new angles; non-finite or implausible accelerometer data is ignored.
