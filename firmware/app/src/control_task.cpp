@@ -107,14 +107,14 @@ template <class T> void ControlTask<T>::tick() {
   }
 
   const std::uint32_t n = cfg_.telemetry_divider;
-  const bool telemetry_tick = n <= 1 || stats_.ticks % n == 1;
+  const bool telemetry_tick = n <= 1 || telemetry_phase_ == 1;  // stats_.ticks % n == 1
   if (mode == FlightMode::Descend) {  // level, yaw held, fixed thrust; the position loop is off
     ref_ = Reference<T>{};
     ref_.yaw = descend_yaw_;
     ref_is_mission_ = false;
     ctrl_.command_level(descend_u4_);
   } else {
-    const bool outer_tick = stats_.ticks % cfg_.outer_divider == 0;
+    const bool outer_tick = outer_phase_ == 0;  // stats_.ticks % outer_divider == 0
     // The reference is evaluated where it is read: on outer-loop ticks (position terms) and
     // telemetry ticks. Between them the inner loop reads only its yaw terms, which every
     // trajectory here keeps constant (TrajectoryParams::yaw), so holding them is exact.
@@ -142,6 +142,10 @@ template <class T> void ControlTask<T>::tick() {
   if (cfg_.cycle_budget != 0 && cycles > cfg_.cycle_budget) ++stats_.overruns;
   if (telemetry_tick) publish(in, cycles);
   ++stats_.ticks;
+  // The phases follow stats_.ticks % divider without a division per tick (UDIV: up to 12 cycles).
+  if (++outer_phase_ == cfg_.outer_divider) outer_phase_ = 0;
+  if (++telemetry_phase_ == n) telemetry_phase_ = 0;
+  if (stats_.ticks == 0) outer_phase_ = telemetry_phase_ = 0;  // the count wrapped (2^32 is no multiple of N)
 }
 
 template <class T> void ControlTask<T>::publish(const InnerOutput<T>& in, std::uint32_t cycles) {

@@ -85,6 +85,7 @@ template <class T> class ControlTask {
   bool have_last_gyro_ = false;
   TaskStats stats_{};
   std::uint32_t imu_age_ = 0, pose_age_ = 0;
+  std::uint32_t outer_phase_ = 0, telemetry_phase_ = 0;  // stats_.ticks % outer_divider, % telemetry_divider
   bool have_imu_ = false, have_pose_ = false;
   Vec3<T> gyro_ = zero3<T>();
   Vec3<T> accel_ = zero3<T>();
