@@ -106,7 +106,7 @@ template <class T>
 void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, const Vec3<T>& rate,
                      const AttitudeReference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
                      AttitudeLawOutput<T>& QC_RESTRICT out) {
-  out.limited = false;
+  bool limited = false;  // a local, or'ed without a branch, stored once
   for (int i = 0; i < 3; ++i) {
     const T e = attitude_angle_error<T>(angle, ref.angle, i);
     const T edot = rate(i) - ref.rate(i);
@@ -115,8 +115,9 @@ void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, con
     out.edot(i) = edot;
     out.s(i) = attitude_sliding_surface_from_power(e, edot, c.lambda(i), edot_pow);
     out.u(i) = attitude_control_channel(c, i, out.s(i), edot, edot_pow, drift(i), ref.acc(i), d_hat(i));
-    out.limited = out.limited || !(std::fabs(out.u(i)) < c.output_limit);
+    limited |= !(std::fabs(out.u(i)) < c.output_limit);
   }
+  out.limited = limited;
 }
 
 template <class T>
