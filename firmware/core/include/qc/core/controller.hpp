@@ -82,20 +82,23 @@ template <class T> class Controller {
     OuterOutput<T>& o = st_.outer;
     const Vec3<T> drift = position_drift(model_, x.vel);
     o.d_hat = ndo_update(ndo_pos_, st_.ndo_position, x.vel, drift, v_applied);
-    const Vec3<T> no_d_hat = zero3<T>();
-    switch (p_.controller) {
-      case ControllerKind::Nftsmc:
-        position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat, o.law);
-        break;
-      case ControllerKind::IbsSmc:
-        o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, no_d_hat);
-        break;
-      case ControllerKind::Smc:
-        o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, no_d_hat);
-        break;
-      case ControllerKind::SmcNdo:
-        o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
-        break;
+    // As in inner_step: the paper's law by a compare, the baselines' zero d_hat on their paths.
+    if (p_.controller == ControllerKind::Nftsmc) {
+      position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat, o.law);
+    } else {
+      switch (p_.controller) {
+        case ControllerKind::Nftsmc:
+          break;
+        case ControllerKind::IbsSmc:
+          o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, zero3<T>());
+          break;
+        case ControllerKind::Smc:
+          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, zero3<T>());
+          break;
+        case ControllerKind::SmcNdo:
+          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
+          break;
+      }
     }
     thrust_vector_to_attitude(thrust_, o.law.u, x.euler(2), o.thrust);
     if (p_.controller == ControllerKind::IbsSmc) {
@@ -124,21 +127,25 @@ template <class T> class Controller {
 
     const Vec3<T> drift = attitude_drift(model_, x.euler_rate);
     o.d_hat = ndo_update(ndo_att_, st_.ndo_attitude, x.euler_rate, drift, st_.u_att_applied);
-    const Vec3<T> no_d_hat = zero3<T>();
-    switch (p_.controller) {
-      case ControllerKind::Nftsmc:
-        attitude_nftsmc(attitude_, x.euler, x.euler_rate, o.ref, drift, o.d_hat, o.law);
-        break;
-      case ControllerKind::IbsSmc:
-        o.law = attitude_ibs_smc(p_.ibs_attitude, st_.ibs_attitude, x.euler, x.euler_rate, o.ref, drift,
-                                 no_d_hat);
-        break;
-      case ControllerKind::Smc:
-        o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, no_d_hat);
-        break;
-      case ControllerKind::SmcNdo:
-        o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
-        break;
+    // The paper's law first, by a compare (no jump table on its path); the zero d_hat the
+    // baselines without an NDO take is built only on their paths.
+    if (p_.controller == ControllerKind::Nftsmc) {
+      attitude_nftsmc(attitude_, x.euler, x.euler_rate, o.ref, drift, o.d_hat, o.law);
+    } else {
+      switch (p_.controller) {
+        case ControllerKind::Nftsmc:
+          break;
+        case ControllerKind::IbsSmc:
+          o.law = attitude_ibs_smc(p_.ibs_attitude, st_.ibs_attitude, x.euler, x.euler_rate, o.ref, drift,
+                                   zero3<T>());
+          break;
+        case ControllerKind::Smc:
+          o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, zero3<T>());
+          break;
+        case ControllerKind::SmcNdo:
+          o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+          break;
+      }
     }
     o.u_cmd = Vec4<T>(o.law.u(0), o.law.u(1), o.law.u(2), st_.outer.thrust.u4);
     mix(mixer_, o.u_cmd, o.mixer);
