@@ -42,6 +42,21 @@ TEST(ReachingLaw, BoundaryLayerReplacesSignInside) {
   EXPECT_DOUBLE_EQ(qc::reaching_law(p, 0.5), qc::reaching_law(sgn, 0.5));
 }
 
+// sgn and sat: R odd in s, R(0) = 0, with and without the boundary layer (the sgn / sat select
+// in reaching_law_fraction, float as the firmware runs it).
+TEST(ReachingLaw, OddInSBothWidths) {
+  for (float width : {0.0f, 0.1f}) {
+    qc::ReachingLawParams<float> p;
+    p.boundary_layer = width;
+    EXPECT_EQ(qc::reaching_law(p, 0.0f), 0.0f) << width;
+    for (float s : {0.01f, 0.05f, 0.5f, 3.0f}) {
+      const float r = qc::reaching_law(p, s);
+      EXPECT_LT(r, 0.0f) << width << " " << s;
+      EXPECT_EQ(qc::reaching_law(p, -s), -r) << width << " " << s;
+    }
+  }
+}
+
 TEST(ReachingLaw, FiniteForHugeS) {
   const qc::ReachingLawParams<float> p;
   EXPECT_TRUE(std::isfinite(qc::reaching_law(p, 1e3f)));

@@ -9,7 +9,10 @@
 // controller's records are distinct members), so a store to it does not force the compiler
 // to reload the coefficients and inputs it has in registers.
 #define QC_RESTRICT __restrict__
+// Branch layout hint only (the value is unchanged): the unlikely side leaves the fall-through path.
+#define QC_UNLIKELY(x) __builtin_expect(!!(x), 0)
 #else
 #define QC_ALWAYS_INLINE inline
 #define QC_RESTRICT
+#define QC_UNLIKELY(x) (x)
 #endif

@@ -2,6 +2,7 @@
 #pragma once
 #include <cmath>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/math.hpp"
 
 namespace qc {
@@ -58,7 +59,9 @@ template <class T> QC_ALWAYS_INLINE Fraction<T> reaching_law_fraction(const Reac
   const T l = log2_abs(abs_s);                           // [-60, 60]
   const T a = m::exp2_64ths(c.alpha_64 * l), b = m::exp2_64ths(c.beta_64 * l);
   const T e1 = m::exp2_64ths(-c.c1_log2e_64 * delta), e2 = m::exp2_64ths(-c.c2_log2e_64 * delta);
-  const T sw = sat_inv(s, c.inv_width);
+  // sat_inv(s, inv_width), written out so sgn (Remark 3's boundary layer off, as in both
+  // parameter sets) is the fall-through path: same operations, same value.
+  const T sw = QC_UNLIKELY(c.inv_width > T(0)) ? clamp(s * c.inv_width, T(-1), T(1)) : sgn(s);
   return {-(c.two_k1 * a * (T(1) + e2) + c.two_k2 * e2 * b * (T(1) + e1)) * sw,
           (T(1) + e1) * (T(1) + e2)};
 }
