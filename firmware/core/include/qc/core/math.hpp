@@ -138,13 +138,7 @@ template <class T, class V> QC_ALWAYS_INLINE V eval3(const AbsPower<T>& p, const
     case 6: return whole_power3<6>(x);
     case 7: return whole_power3<7>(x);
     case 8: return whole_power3<8>(x);
-    default:
-      if (p.exp2_in_range) {
-        const T r = p.r;
-        return V(m::exp2_in_range(r * log2_abs(x(0))), m::exp2_in_range(r * log2_abs(x(1))),
-                 m::exp2_in_range(r * log2_abs(x(2))));
-      }
-      return V(m::exp2(p.r * log2_abs(x(0))), m::exp2(p.r * log2_abs(x(1))), m::exp2(p.r * log2_abs(x(2))));
+    default: return V(fractional_power(p, x(0)), fractional_power(p, x(1)), fractional_power(p, x(2)));
   }
 }
 
