@@ -26,21 +26,23 @@ template <class T> struct AttitudeNftsmcParams {
 template <class T> struct AttitudeNftsmcCoeffs {
   Vec3<T> lambda, rho;
   Vec3<T> inv_lambda_gamma;  // 1/(lambda gamma)
-  T gamma_minus_1;
   T gamma_minus_1_64;        // 64 (gamma - 1), the exponent attitude_edot_power takes
   T floor_pow;               // edot_floor^(gamma-1): the guard on the shared power
   ReachingLawCoeffs<T> reach;
   T s_limit, output_limit;
 };
 
+// gamma - 1 limited to [0, 0.99] (1 <= gamma < 2): see attitude_edot_power.
+template <class T> T attitude_gamma_minus_1(T gamma) { return clamp(gamma - T(1), T(0), T(0.99)); }
+
 template <class T> AttitudeNftsmcCoeffs<T> attitude_nftsmc_coeffs(const AttitudeNftsmcParams<T>& p) {
   AttitudeNftsmcCoeffs<T> c;
   c.lambda = p.lambda;
   c.rho = p.rho;
   for (int i = 0; i < 3; ++i) c.inv_lambda_gamma(i) = T(1) / (p.lambda(i) * p.gamma);
-  c.gamma_minus_1 = clamp(p.gamma - T(1), T(0), T(0.99));  // 1 <= gamma < 2: see attitude_edot_power
-  c.gamma_minus_1_64 = T(64) * c.gamma_minus_1;
-  c.floor_pow = p.edot_floor > T(0) ? std::pow(p.edot_floor, c.gamma_minus_1) : T(0);
+  const T gamma_minus_1 = attitude_gamma_minus_1(p.gamma);
+  c.gamma_minus_1_64 = T(64) * gamma_minus_1;
+  c.floor_pow = p.edot_floor > T(0) ? std::pow(p.edot_floor, gamma_minus_1) : T(0);
   c.reach = reaching_law_coeffs(p.reach);
   c.s_limit = clamp(p.s_limit, T(0), T(1e18));  // reaching_law_fraction takes |s| <= 2^60
   c.output_limit = p.output_limit;
@@ -70,7 +72,7 @@ template <class T> T attitude_sliding_surface_from_power(T e, T edot, T lambda, 
 
 template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
   return attitude_sliding_surface_from_power(e, edot, lambda,
-                                             attitude_edot_power(edot, T(64) * clamp(gamma - T(1), T(0), T(0.99))));
+                                             attitude_edot_power(edot, T(64) * attitude_gamma_minus_1(gamma)));
 }
 
 // Eq.(13)-(15), channel i:

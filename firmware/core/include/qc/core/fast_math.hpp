@@ -156,6 +156,14 @@ QC_ALWAYS_INLINE float atan_kernel(float z) {
 
 // Reduction: |y/x| -> [0, 1] by swapping (one division), then the quadrant.
 namespace detail {
+struct Atan2Reduced {
+  float z;  // min(ay, ax) / max(ay, ax), in [0, 1]
+  bool swap;
+};
+QC_ALWAYS_INLINE Atan2Reduced atan2_reduce(float ay, float ax) {
+  const bool swap = ay > ax;
+  return {swap ? ax / ay : ay / ax, swap};
+}
 QC_ALWAYS_INLINE float atan2_quadrant(float a, bool swap, float y, float x) {
   if (swap) a = 1.57079633f - a;
   if (x < 0.0f) a = 3.14159265f - a;
@@ -166,9 +174,8 @@ QC_ALWAYS_INLINE float atan2_quadrant(float a, bool swap, float y, float x) {
 inline float fast_atan2(float y, float x) {
   const float ay = std::fabs(y), ax = std::fabs(x);
   if (!(ay > 0.0f) && !(ax > 0.0f)) return 0.0f;
-  const bool swap = ay > ax;
-  const float z = swap ? ax / ay : ay / ax;  // in [0, 1]
-  return detail::atan2_quadrant(atan_kernel(z), swap, y, x);
+  const detail::Atan2Reduced r = detail::atan2_reduce(ay, ax);
+  return detail::atan2_quadrant(atan_kernel(r.z), r.swap, y, x);
 }
 
 // Two fast_atan2 at once, bit for bit (Eq.(39) and the attitude filter need two each): the
@@ -176,11 +183,10 @@ inline float fast_atan2(float y, float x) {
 // select of 0 after the fact instead of an early return.
 QC_ALWAYS_INLINE void fast_atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1) {
   const float ay0 = std::fabs(y0), ax0 = std::fabs(x0), ay1 = std::fabs(y1), ax1 = std::fabs(x1);
-  const bool swap0 = ay0 > ax0, swap1 = ay1 > ax1;
-  const float z0 = swap0 ? ax0 / ay0 : ay0 / ax0, z1 = swap1 ? ax1 / ay1 : ay1 / ax1;
-  const float k0 = atan_kernel(z0), k1 = atan_kernel(z1);
-  a0 = !(ay0 > 0.0f) && !(ax0 > 0.0f) ? 0.0f : detail::atan2_quadrant(k0, swap0, y0, x0);
-  a1 = !(ay1 > 0.0f) && !(ax1 > 0.0f) ? 0.0f : detail::atan2_quadrant(k1, swap1, y1, x1);
+  const detail::Atan2Reduced r0 = detail::atan2_reduce(ay0, ax0), r1 = detail::atan2_reduce(ay1, ax1);
+  const float k0 = atan_kernel(r0.z), k1 = atan_kernel(r1.z);
+  a0 = !(ay0 > 0.0f) && !(ax0 > 0.0f) ? 0.0f : detail::atan2_quadrant(k0, r0.swap, y0, x0);
+  a1 = !(ay1 > 0.0f) && !(ax1 > 0.0f) ? 0.0f : detail::atan2_quadrant(k1, r1.swap, y1, x1);
 }
 
 inline float fast_atan(float z) { return fast_atan2(z, 1.0f); }
