@@ -8,14 +8,25 @@
 #include "qc/app/control_task.hpp"
 
 namespace {
-class ScriptedHal final : public qc::hal::Hal {
+// A HAL whose calls do nothing (no samples, time 0): the tests' HALs override what they script.
+class NullHal : public qc::hal::Hal {
+ public:
+  std::uint64_t micros() override { return 0; }
+  std::uint32_t cycle_count() override { return 0; }
+  void read_imu(qc::hal::ImuSample&) override {}
+  void read_pose(qc::hal::PoseSample&) override {}
+  void write_actuators(const qc::hal::ActuatorCommand&) override {}
+  void write_telemetry(const qc::hal::TelemetryRecord&) override {}
+  void kick_watchdog() override {}
+};
+
+class ScriptedHal final : public NullHal {
  public:
   enum class Feed { Good, NaN, Silent };
   Feed imu = Feed::Good, pose = Feed::Good;
   qc::hal::ActuatorCommand last{};
   std::uint32_t kicks = 0;
 
-  std::uint64_t micros() override { return 0; }
   std::uint32_t cycle_count() override { return c_ += 100; }
   void read_imu(qc::hal::ImuSample& s) override {
     s.fresh = imu != Feed::Silent;
@@ -26,7 +37,6 @@ class ScriptedHal final : public qc::hal::Hal {
     s.pos[0] = pose == Feed::NaN ? INFINITY : 0.0f;
   }
   void write_actuators(const qc::hal::ActuatorCommand& c) override { last = c; }
-  void write_telemetry(const qc::hal::TelemetryRecord&) override {}
   void kick_watchdog() override { ++kicks; }
 
  private:
@@ -143,16 +153,11 @@ TEST(ControlTask, FrozenGyroIsAFault) {
 }
 
 TEST(ControlTask, PoseJumpRejectedByTheGate) {
-  class JumpHal final : public qc::hal::Hal {
+  class JumpHal final : public NullHal {
    public:
     int k = 0;
-    std::uint64_t micros() override { return 0; }
-    std::uint32_t cycle_count() override { return 0; }
     void read_imu(qc::hal::ImuSample& s) override { s.fresh = true; s.gyro[0] = 1e-4f * float(k++); }
     void read_pose(qc::hal::PoseSample& s) override { s.fresh = true; s.pos[0] = k > 10 ? 5.0f : 0.0f; }
-    void write_actuators(const qc::hal::ActuatorCommand&) override {}
-    void write_telemetry(const qc::hal::TelemetryRecord&) override {}
-    void kick_watchdog() override {}
   } hal;
   qc::app::ControlTask<float> t(hal, qc::flight_params<float>(), Fixture::make_cfg());
   t.arm();
@@ -162,16 +167,12 @@ TEST(ControlTask, PoseJumpRejectedByTheGate) {
 }
 
 TEST(ControlTask, LossOfControlStopsMotors) {
-  class TumbleHal final : public qc::hal::Hal {
+  class TumbleHal final : public NullHal {
    public:
     float roll = 0;
-    std::uint64_t micros() override { return 0; }
-    std::uint32_t cycle_count() override { return 0; }
     void read_imu(qc::hal::ImuSample& s) override { s.fresh = true; s.gyro[0] = 3.0f + roll; }
     void read_pose(qc::hal::PoseSample& s) override { s.fresh = true; s.euler[0] = roll; roll += 0.003f; }
     void write_actuators(const qc::hal::ActuatorCommand& c) override { last = c; }
-    void write_telemetry(const qc::hal::TelemetryRecord&) override {}
-    void kick_watchdog() override {}
     qc::hal::ActuatorCommand last{};
   } hal;
   qc::app::ControlTask<float> t(hal, qc::flight_params<float>(), Fixture::make_cfg());
@@ -209,16 +210,12 @@ TEST(ControlTask, OverrunsCounted) {
 TEST(ControlTask, TelemetryEveryNthTickNeverOnAnOuterTick) {
   // telemetry_divider = 10 with the outer loop every 4th tick (the flight image at 1 kHz): one
   // record per 10 ticks, on ticks 1, 11, 21, ... (never a multiple of 4), each carrying its tick.
-  class RecordingHal final : public qc::hal::Hal {
+  class RecordingHal final : public NullHal {
    public:
     std::vector<std::uint32_t> ticks;
-    std::uint64_t micros() override { return 0; }
-    std::uint32_t cycle_count() override { return 0; }
     void read_imu(qc::hal::ImuSample& s) override { s.fresh = true; }
     void read_pose(qc::hal::PoseSample& s) override { s.fresh = true; }
-    void write_actuators(const qc::hal::ActuatorCommand&) override {}
     void write_telemetry(const qc::hal::TelemetryRecord& r) override { ticks.push_back(r.tick); }
-    void kick_watchdog() override {}
   } hal;
   qc::app::TaskConfig cfg;
   cfg.outer_divider = 4;
@@ -242,11 +239,9 @@ TEST(ControlTask, ReferenceEvaluatedOnlyWhereReadGivesTheSameCommands) {
   // With telemetry every 10th tick the task evaluates the trajectory only on outer-loop and
   // telemetry ticks and holds the inner loop's yaw terms between them; with telemetry every tick
   // it evaluates it every tick. The motor commands must be identical, tick by tick.
-  class MovingHal final : public qc::hal::Hal {
+  class MovingHal final : public NullHal {
    public:
     qc::hal::ActuatorCommand last{};
-    std::uint64_t micros() override { return 0; }
-    std::uint32_t cycle_count() override { return 0; }
     void read_imu(qc::hal::ImuSample& s) override {
       s.fresh = true;
       s.gyro[0] = 0.2f * std::sin(0.01f * float(k_));
@@ -266,8 +261,6 @@ TEST(ControlTask, ReferenceEvaluatedOnlyWhereReadGivesTheSameCommands) {
       ++k_;
     }
     void write_actuators(const qc::hal::ActuatorCommand& c) override { last = c; }
-    void write_telemetry(const qc::hal::TelemetryRecord&) override {}
-    void kick_watchdog() override {}
 
    private:
     std::uint32_t k_ = 0;
