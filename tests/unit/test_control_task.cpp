@@ -280,3 +280,62 @@ TEST(ControlTask, ReferenceEvaluatedOnlyWhereReadGivesTheSameCommands) {
   EXPECT_GT(decimated_hal.last.rotor_rad_s[0], 0.0f);
   EXPECT_FALSE(decimated.controller().state().inner.mixer.saturation.roll_pitch);  // yaw reaches the rotors
 }
+
+TEST(ControlTask, TiltTrigIsReusedOnlyWhileTheAnglesAreTheEstimates) {
+  // Without a fresh pose the kinematics reuse the previous tick's sin/cos of the angles (the
+  // task sets them once per tick); a fresh pose replaces the angles and so needs them anew.
+  // Checked on every tick: the Euler rates are W^-1 of the angles the tick started from (pose
+  // missing or rejected) or of the fresh pose's (accepted), and the task's sin/cos are those of
+  // its final angles, bit for bit.
+  class TiltHal final : public NullHal {
+   public:
+    float pose_phi = 0.0f;
+    bool pose_fresh = false, pose_nan = false;
+    float gyro[3] = {0, 0, 0};
+    void read_imu(qc::hal::ImuSample& s) override {
+      s.fresh = true;
+      for (int i = 0; i < 3; ++i) s.gyro[i] = gyro[i];
+      s.accel[0] = -1.5f;  // a tilt the filter pulls towards
+      s.accel[1] = 1.0f;
+      s.accel[2] = 9.6f;
+    }
+    void read_pose(qc::hal::PoseSample& s) override {
+      s.fresh = pose_fresh;
+      s.euler[0] = pose_nan ? NAN : pose_phi;
+      s.euler[1] = -0.5f * pose_phi;
+      s.euler[2] = 0.3f;
+    }
+  } hal;
+  qc::app::TaskConfig cfg;
+  qc::app::ControlTask<float> task(hal, qc::flight_params<float>(), cfg);
+  task.arm();
+  const qc::EstimatorParams<float> est{};
+  int missing = 0, accepted = 0;
+  for (int k = 0; k < 60; ++k) {
+    hal.gyro[0] = 0.3f * std::sin(0.2f * float(k));
+    hal.gyro[1] = -0.2f + 0.01f * float(k);
+    hal.gyro[2] = 0.1f;
+    hal.pose_fresh = k % 5 == 0 || k % 7 == 3;
+    hal.pose_nan = k == 21;  // a rejected pose: the angles stay the estimate's
+    hal.pose_phi = 0.02f * float(k % 11);
+    const qc::Vec3<float> before = task.estimate().euler;
+    task.tick();
+    const qc::Vec3<float> g(hal.gyro[0], hal.gyro[1], hal.gyro[2]);
+    const bool took_pose = hal.pose_fresh && !hal.pose_nan;
+    const qc::Vec3<float> from =
+        took_pose ? qc::Vec3<float>(hal.pose_phi, -0.5f * hal.pose_phi, 0.3f) : before;
+    const qc::Vec3<float> rate = qc::body_to_euler_rates(from, g, est.cos_theta_min);
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(task.estimate().euler_rate(i), rate(i)) << "tick " << k << " axis " << i;
+    const qc::EulerTrig<float> t = qc::euler_trig(task.estimate().euler);
+    ASSERT_EQ(task.trig().sf, t.sf) << k;
+    ASSERT_EQ(task.trig().cf, t.cf) << k;
+    ASSERT_EQ(task.trig().st, t.st) << k;
+    ASSERT_EQ(task.trig().ct, t.ct) << k;
+    ASSERT_EQ(task.trig().sp, t.sp) << k;
+    ASSERT_EQ(task.trig().cp, t.cp) << k;
+    missing += !took_pose && task.estimate().euler(0) != before(0);  // the filter moved the angles
+    accepted += took_pose;
+  }
+  EXPECT_GT(missing, 20);  // both paths ran many times
+  EXPECT_GT(accepted, 10);
+}

@@ -67,7 +67,9 @@ template <class T> void ControlTask<T>::update_estimate() {
       ++stats_.pose_faults;
     }
   }
-  set_tilt(trig_, x_.euler);
+  // trig_ still holds the previous tick's sin/cos of x_.euler (set below and nowhere else), so
+  // only a fresh pose, which replaced the angles, needs them again before the kinematics.
+  if (pose_ok) set_tilt(trig_, x_.euler);
   x_.euler_rate = body_to_euler_rates(trig_, gyro_, est_.cos_theta_min);
   if (!pose_ok && have_pose_) {  // between (or across missing) pose samples: IMU-only attitude
     x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, dt_);

@@ -60,6 +60,7 @@ template <class T> class ControlTask {
   const State<T>& estimate() const { return x_; }
   const Reference<T>& reference() const { return ref_; }
   const Controller<T>& controller() const { return ctrl_; }
+  const EulerTrig<T>& trig() const { return trig_; }  // sin/cos of estimate().euler
   double time_s() const { return double(stats_.ticks) * period_s_; }  // host/log use, not per tick
 
  private:
@@ -74,7 +75,7 @@ template <class T> class ControlTask {
   double period_s_;
   PhaseClock phase_clock_{};  // the trajectory phase from the tick count (no double per tick)
   State<T> x_{};
-  EulerTrig<T> trig_{};  // euler_trig(x_.euler), set by update_estimate
+  EulerTrig<T> trig_{};  // euler_trig(x_.euler) between ticks (both zero-angle at construction), set by update_estimate
   Reference<T> ref_{};
   bool ref_is_mission_ = false;  // ref_ holds the trajectory (not the Descend reference)
   FailsafeState fs_{};
