@@ -10,6 +10,7 @@
 #include "qc/hal/stm32f4/arming.hpp"
 #include "qc/hal/stm32f4/crc16.hpp"
 #include "qc/hal/stm32f4/dshot.hpp"
+#include "qc/hal/stm32f4/icm42688_odr.hpp"
 #include "qc/hal/stm32f4/pose_frame.hpp"
 #include "qc/sim/scenario.hpp"
 
@@ -141,6 +142,25 @@ TEST(pil_dshot, Dshot600TimingAt84MHz) {
   EXPECT_EQ(t.period_ticks, 140u);  // 1.667 us
   EXPECT_EQ(t.t1h_ticks, 105u);     // 1.25 us
   EXPECT_EQ(t.t0h_ticks, 53u);      // 0.63 us
+}
+
+TEST(pil_icm42688, OdrIsTheSlowestThatGivesASampleEveryTick) {
+  namespace icm = qc::hal::stm32f4::icm42688;
+  // The datasheet's codes (bits 3:0 of GYRO_CONFIG0 / ACCEL_CONFIG0) at the images' rates.
+  EXPECT_EQ(icm::odr_code(1000), 0x06);   // qc_fw: 1 kHz
+  EXPECT_EQ(icm::odr_code(16000), 0x02);  // qc_fw_paper16k: 16 kHz
+  EXPECT_EQ(icm::odr_code(8000), 0x03);
+  EXPECT_EQ(icm::odr_code(32000), 0x01);
+  EXPECT_EQ(icm::odr_code(100), 0x06);    // below 1 kHz: 1 kHz
+  EXPECT_EQ(icm::odr_code(64000), 0x01);  // above the fastest: 32 kHz
+  for (std::uint32_t r = 1; r <= 40000; r += 37) {
+    const std::uint32_t odr = icm::odr_hz(icm::odr_code(r));
+    if (r > 32000) continue;
+    EXPECT_GE(odr, r) << r;                      // a sample every tick ...
+    if (odr > 1000) {
+      EXPECT_LT(odr / 2, r) << r;  // ... from the slowest rate that gives one
+    }
+  }
 }
 
 TEST(pil_dshot, BufferAndThrottleMapping) {

@@ -5,7 +5,8 @@
                   --baseline tests/cycles/baseline.json
       fails (exit 1) if, for any parameter set, the pessimistic worst case of the full control
       step or of the ISR body is above the budget, or if any figure (step, tick, outer, inner;
-      optimistic and pessimistic) rose more than max_rise (5 %) over the committed baseline.
+      optimistic and pessimistic; and the board pattern's mean tick) rose more than max_rise (5 %)
+      over the committed baseline.
   check_cycles.py --measured m.json --variant fast --update-baseline tests/cycles/baseline.json
       writes the variant's figures into the baseline (regeneration; see docs/cycles.md).
   --doctor-baseline F  compares against the baseline scaled by F (F < 0.95 must fail: ctest
@@ -25,6 +26,8 @@ def figures(summary):
             if kind in d:
                 out[f"{pname}.{kind}.opt"] = d[kind]["opt"]
                 out[f"{pname}.{kind}.pess"] = d[kind]["pess"]
+        if "board_period" in d:  # the mean tick of the board's sample pattern (m4_cycles.py)
+            out[f"{pname}.board_mean.pess"] = int(round(d["board_period"]["mean_pess"]))
     return out
 
 
@@ -77,6 +80,8 @@ def main():
         if base is None:
             fails.append(f"no baseline for variant {a.variant} in {a.baseline}")
         else:
+            for k in sorted(set(m) - set(base)):  # a figure without a baseline would go ungated
+                fails.append(f"{k}: not in the baseline {a.baseline} (regenerate it: docs/cycles.md)")
             for k, b in sorted(base.items()):
                 b = b * a.doctor_baseline
                 v = m.get(k)

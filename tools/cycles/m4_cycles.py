@@ -83,7 +83,19 @@ INPUT_WORDS = 55
 
 PARAMS = {0: dict(name="flight", inner_hz=1000.0, outer_hz=250.0),
           1: dict(name="paper", inner_hz=16000.0, outer_hz=1000.0)}
+PARAMS_BY_NAME = {p["name"]: p for p in PARAMS.values()}
 CPU_HZ = 168e6
+# The mean load is reported for two sample patterns. "nominal": a pose every tick, as the SIL
+# feeds it. "board": the pose feed at POSE_HZ and the IMU every tick, as on the board, where the
+# pose comes over a 921,600-baud link (at most 1,920 frames/s) from a motion-capture system.
+# A tick without a pose runs the IMU attitude filter and costs more than one with a pose, so the
+# slow end of such feeds, 100 Hz, gives the heavier mean.
+POSE_HZ = 100.0
+BOARD_SEQ = "board pattern (IMU every tick, pose at 100 Hz)"
+
+
+def board_ticks(pinfo):
+    return int(pinfo["inner_hz"] / POSE_HZ + 0.5)
 
 # Blocks of the control step, by the (demangled) function on the shadow call stack.
 # Costs are inclusive (callees: libm, soft-float), counted once per label on the stack.
@@ -671,6 +683,9 @@ def sweep(elf_path, quick, want_cov, profile=False):
                 period = per_tick[1:div + 1]
                 r["nominal_period"] = dict(mean_pess=sum(period) / len(period), outer_pess=period[-1],
                                            inner_pess_max=max(period[:-1]) if div > 1 else period[-1], ticks=div)
+            if name == BOARD_SEQ:
+                period = per_tick[1:]  # ticks 1..n: one pose period
+                r["board_period"] = dict(mean_pess=sum(period) / len(period), ticks=len(period), pose_hz=POSE_HZ)
         results[pinfo["name"]] = r
         if not quick:
             # the baseline controllers (Params::controller != NFTSMC): measured for coverage and
@@ -722,6 +737,13 @@ def tick_sequences(pinfo, quick):
     seqs = []
     nominal = [("arm", None)] + [("tick", dict(ok, gyro=[0.01 * k, -0.02, 0.03 + 0.001 * k])) for k in range(div + 2)]
     seqs.append(("nominal armed (outer + inner ticks)", nominal))
+    # the board's sample pattern: the IMU at the inner rate (its ODR follows the rate), the pose
+    # feed at POSE_HZ: one 1/POSE_HZ period is ticks 1..n, with one pose, one telemetry record
+    # and n/div outer ticks (board_period below)
+    n = board_ticks(pinfo)
+    board = [("arm", None)] + [("tick", dict(ok, gyro=[0.01 * (k % 17), -0.02, 0.03 + 0.001 * (k % 13)],
+                                             pose_fresh=int(k % n == 0))) for k in range(n + 1)]
+    seqs.append((BOARD_SEQ, board))
     seqs.append(("disarmed", [("tick", ok), ("tick", ok)]))
     seqs.append(("armed before any valid sample", [("arm", None), ("tick", dict(ok, imu_fresh=0, pose_fresh=0)),
                                                     ("tick", dict(ok, gyro=[NAN] * 3, pose_pos=[NAN] * 3)),
@@ -796,8 +818,9 @@ def summarize(results):
                 d[kind] = dict(opt=wo["opt"], pess=wp["pess"], worst_case=wp["case"], cases=len(r[kind]),
                                insns=wp["insns"])
         d["blocks"] = r["blocks_worst"]
-        if "nominal_period" in r:
-            d["nominal_period"] = r["nominal_period"]
+        for key in ("nominal_period", "board_period"):
+            if key in r:
+                d[key] = r[key]
         if "kinds" in r:
             d["kinds"] = r["kinds"]
         s[pname] = d
@@ -851,6 +874,12 @@ def markdown(summaries, variants):
             for rate in (1000.0, 16000.0):
                 lines.append(f"| nominal flight, mean load at {rate / 1000:g} kHz | " + " | ".join(
                     f"{100.0 * n['mean_pess'] * rate / CPU_HZ:.1f} %" for n in nps) + " |")
+        if all("board_period" in summaries[v][pname] for v in variants):
+            bps = [summaries[v][pname]["board_period"] for v in variants]
+            lines.append(f"| board pattern (IMU every tick, pose at {bps[0]['pose_hz']:g} Hz): mean tick over "
+                         f"{bps[0]['ticks']} ticks, cycles | " + " | ".join(f"{b['mean_pess']:.0f}" for b in bps) + " |")
+            lines.append(f"| board pattern, mean load at {inner_hz / 1000:g} kHz | " + " | ".join(
+                f"{100.0 * b['mean_pess'] * inner_hz / CPU_HZ:.1f} %" for b in bps) + " |")
         if all("kinds" in summaries[v][pname] for v in variants):
             lines.append("\nBaseline controllers (`Params::controller`; quick step cases and nominal ticks, not gated):\n")
             lines.append("| controller | " + " | ".join(f"{v} step opt | {v} step pess | {v} ISR pess" for v in variants) + " |")
@@ -933,6 +962,11 @@ def main():
                 n = d["nominal_period"]
                 print(f"[{v}] {pname}: nominal outer period of {n['ticks']} ticks: mean {n['mean_pess']:.0f} pess cycles "
                       f"(inner-only tick {n['inner_pess_max']}, outer tick {n['outer_pess']})")
+            if "board_period" in d:
+                b = d["board_period"]
+                print(f"[{v}] {pname}: board pattern (pose {b['pose_hz']:g} Hz) over {b['ticks']} ticks: mean "
+                      f"{b['mean_pess']:.0f} pess cycles = {100.0 * b['mean_pess'] * PARAMS_BY_NAME[pname]['inner_hz'] / CPU_HZ:.1f} % "
+                      f"at {PARAMS_BY_NAME[pname]['inner_hz'] / 1000:g} kHz")
     md = markdown(summaries, names)
     print(md)
     if a.markdown:

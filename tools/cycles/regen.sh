@@ -65,9 +65,13 @@ load = lambda t, hz: f"{100.0 * t * hz / 168e6:.1f} %"
 lines.append("| worst tick at every tick, at 1 kHz / at 16 kHz (168 MHz) | " +
              " | ".join(f"{load(c['tick'], 1e3)} / {load(c['tick'], 16e3)}" for c in cols) + " |")
 np_paper = full["fast"]["paper"]["nominal_period"]
-lines.append(f"| paper set at 16 kHz / 1 kHz, fast: worst step / worst ISR / mean tick of an outer period | | | "
-             f"{full['fast']['paper']['step']['pess']:,} / {full['fast']['paper']['tick']['pess']:,} / "
-             f"{np_paper['mean_pess']:,.0f} ({load(np_paper['mean_pess'], 16e3)} at 16 kHz) |")
+bp_paper = full["fast"]["paper"]["board_period"]
+lines.append(f"| paper set at 16 kHz / 1 kHz, fast: worst step / worst ISR | | | "
+             f"{full['fast']['paper']['step']['pess']:,} / {full['fast']['paper']['tick']['pess']:,} |")
+lines.append(f"| paper set at 16 kHz, fast: mean tick with a pose every tick (SIL) / with the board's "
+             f"pattern (IMU every tick, pose {bp_paper['pose_hz']:g} Hz) | | | "
+             f"{np_paper['mean_pess']:,.0f} ({load(np_paper['mean_pess'], 16e3)}) / "
+             f"**{bp_paper['mean_pess']:,.0f} ({load(bp_paper['mean_pess'], 16e3)})** |")
 readme = open("README.md").read()
 readme = re.sub(r"<!-- cycles-readme:begin -->.*<!-- cycles-readme:end -->",
                 lambda m: "<!-- cycles-readme:begin -->\n" + "\n".join(lines) + "\n<!-- cycles-readme:end -->",

@@ -9,7 +9,7 @@ bool Stm32Hal::init(const ClockInfo& clk, bool fault_latched) {
   const float stop[4] = {0, 0, 0, 0};
   motors_.write(stop, true);
   micros_timer_start(clk.apb1_timer_hz);
-  imu_ok_ = imu_.init();
+  imu_ok_ = imu_.init(cfg_.inner_rate_hz);
   uart_init(board::POSE_UART, clk.apb2_hz, board::UART_BAUD, true);
   nvic_enable(board::POSE_IRQ, board::PRIO_POSE);
   uart_init(board::TELEM_UART, clk.apb1_hz, board::UART_BAUD, false);

@@ -166,7 +166,7 @@ static void spin_us(std::uint32_t us) {
   for (std::uint32_t i = 0; i < us * 50u && micros32() - t0 < us; ++i) __asm__ volatile("nop");
 }
 
-bool Icm42688::init() {
+bool Icm42688::init(std::uint32_t rate_hz) {
   reg(RCC + rcc::APB2ENR) |= rcc::SPI1EN | rcc::SYSCFGEN;
   read_back(RCC + rcc::APB2ENR);
   gpio_output(board::IMU_CS, true);
@@ -185,8 +185,9 @@ bool Icm42688::init() {
   write_reg(INT_CONFIG, 0x03);     // INT1 push-pull, active high, pulsed
   write_reg(INT_CONFIG1, 0x00);    // INT_ASYNC_RESET = 0 (required for INT1 to work)
   write_reg(INT_SOURCE0, 0x08);    // UI_DRDY_INT1_EN
-  write_reg(GYRO_CONFIG0, 0x06);   // +-2000 dps, ODR 1 kHz
-  write_reg(ACCEL_CONFIG0, 0x06);  // +-16 g, ODR 1 kHz
+  const std::uint8_t odr = odr_code(rate_hz);  // a fresh sample every control tick
+  write_reg(GYRO_CONFIG0, odr);    // FS_SEL 000: +-2000 dps
+  write_reg(ACCEL_CONFIG0, odr);   // FS_SEL 000: +-16 g
   write_reg(PWR_MGMT0, 0x0F);      // gyro + accel low-noise mode
   spin_us(300);                    // no register writes for 200 us after a mode change
 

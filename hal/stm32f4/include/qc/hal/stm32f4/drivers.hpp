@@ -4,6 +4,7 @@
 
 #include "qc/hal/stm32f4/board.hpp"
 #include "qc/hal/stm32f4/dshot.hpp"
+#include "qc/hal/stm32f4/icm42688_odr.hpp"
 
 namespace qc::hal::stm32f4 {
 
@@ -38,7 +39,7 @@ class Motors {
   std::uint32_t busy_skips_ = 0;
 };
 
-// ---- ICM-42688-P over SPI (bank 0 registers, datasheet DS-000347 rev 1.x)
+// ---- ICM-42688-P over SPI (ODR: icm42688_odr.hpp) (bank 0 registers, datasheet DS-000347 rev 1.x)
 namespace icm42688 {
 constexpr std::uint8_t DEVICE_CONFIG = 0x11, INT_CONFIG = 0x14, ACCEL_DATA_X1 = 0x1F,
                        INT_STATUS = 0x2D, PWR_MGMT0 = 0x4E, GYRO_CONFIG0 = 0x4F, ACCEL_CONFIG0 = 0x50,
@@ -50,7 +51,8 @@ constexpr float ACCEL_LSB_PER_G = 2048.0f; // +-16 g
 
 class Icm42688 {
  public:
-  bool init();  // false: WHO_AM_I mismatch (recorded as an IMU fault; arming refused)
+  // ODR = icm42688::odr_code(rate_hz). false: WHO_AM_I mismatch (an IMU fault; arming refused).
+  bool init(std::uint32_t rate_hz);
   // Burst-read accel + gyro (12 bytes) and convert to SI body axes.
   void read(float (&gyro)[3], float (&accel)[3]);
 
