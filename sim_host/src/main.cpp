@@ -16,7 +16,7 @@ const char* kUsage =
     "usage: sim_host [--scenario 1|2|3] [--params paper|flight]\n"
     "                [--controller nftsmc|ibs-smc|smc|smc+ndo]\n"
     "                [--baseline-bw W] [--baseline-eta ETA]\n"
-    "                [--actuators ideal|rotors] [--rate-inner HZ] [--rate-outer HZ]\n"
+    "                [--actuators ideal|rotors] [--rate-inner HZ] [--rate-outer HZ] [--pose-rate HZ]\n"
     "                [--duration S] [--seed K] [--plant-dt S] [--log-rate HZ]\n"
     "                [--scalar float|double] [--out DIR]\n"
     "                [--fault NAME] [--fault-start S] [--fault-duration S]\n";
@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
         cfg.rate_inner_hz = to_number(flag, v);
       } else if (flag == "--rate-outer") {
         cfg.rate_outer_hz = to_number(flag, v);
+      } else if (flag == "--pose-rate") {
+        cfg.pose_rate_hz = to_number(flag, v);
+        if (!(cfg.pose_rate_hz > 0)) throw std::invalid_argument("--pose-rate must be > 0");
       } else if (flag == "--duration") {
         cfg.duration_s = to_number(flag, v);
       } else if (flag == "--seed") {

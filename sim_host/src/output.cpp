@@ -87,6 +87,7 @@ std::string summary_json(const SilConfig& c, const SilSummary& s) {
     << "  \"scalar\": \"" << (c.double_scalar ? "double" : "float") << "\",\n"
     << "  \"rate_inner_hz\": " << s.rate_inner_hz << ",\n"
     << "  \"rate_outer_hz\": " << s.rate_outer_hz << ",\n"
+    << "  \"pose_rate_hz\": " << s.pose_rate_hz << ",\n"
     << "  \"duration_s\": " << c.duration_s << ",\n"
     << "  \"seed\": " << c.seed << ",\n"
     << "  \"finite\": " << (s.finite ? "true" : "false") << ",\n"

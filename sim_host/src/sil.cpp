@@ -104,10 +104,19 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   const double period = 1.0 / inner;
   const int substeps = std::max(1, int(std::ceil(period / cfg.plant_dt_s - 1e-9)));
   const double h = period / substeps;
-  hal::HostHal hal(plant, spec.noise, period, cfg.seed);
+  // The pose feed: every tick (0), or at pose_rate_hz, which must divide the inner rate.
+  std::uint32_t pose_divider = 1;
+  if (cfg.pose_rate_hz != 0) {
+    if (!(cfg.pose_rate_hz > 0 && cfg.pose_rate_hz <= inner)) throw std::invalid_argument("--pose-rate must be in (0, rate-inner]");
+    const double r = inner / cfg.pose_rate_hz;
+    pose_divider = static_cast<std::uint32_t>(std::lround(r));
+    if (std::fabs(r - double(pose_divider)) > 1e-9 * r) throw std::invalid_argument("--pose-rate must divide --rate-inner");
+  }
+  hal::HostHal hal(plant, spec.noise, period, cfg.seed, pose_divider);
   app::TaskConfig tc;
   tc.inner_rate_hz = float(inner);
   tc.outer_divider = divider;
+  app::scale_hold_times(tc);  // as the board image: the hold times in milliseconds
   app::ControlTask<T> task(hal, params, tc);
   task.arm();
   hal.set_fault(cfg.fault);
@@ -115,6 +124,7 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   SilSummary sum;
   sum.rate_inner_hz = inner;
   sum.rate_outer_hz = outer;
+  sum.pose_rate_hz = inner / double(pose_divider);
   sum.window = {std::min(cfg.metric_window_s[0], cfg.duration_s), std::min(cfg.metric_window_s[1], cfg.duration_s)};
   Accumulator acc;
   const auto ticks = static_cast<std::uint64_t>(std::llround(cfg.duration_s * inner));

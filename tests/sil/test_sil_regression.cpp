@@ -131,6 +131,39 @@ TEST(Sil, RejectsUnusableRates) {
   EXPECT_THROW(qc::sim::run_sil(c), std::invalid_argument);
 }
 
+TEST(Sil, RejectsUnusablePoseRates) {
+  SilConfig c = config(2, "flight");
+  c.duration_s = 0.1;
+  for (double r : {-1.0, 300.0, 2000.0}) {  // negative; does not divide 1000; above the inner rate
+    c.pose_rate_hz = r;
+    EXPECT_THROW(qc::sim::run_sil(c), std::invalid_argument) << r;
+  }
+}
+
+// A pose feed slower than the loop, as on the board (a motion-capture link; the IMU stays at
+// the inner rate): between poses the task flies on the IMU attitude filter and dead-reckoned
+// position. Limits: the measured worst axis of this commit's runs
+// (`sim_host --scenario 2 --params flight --pose-rate 100`: 9.4 mm; `--params paper --rate-inner
+// 16000 --rate-outer 1000 --pose-rate 100`: 10.0 mm) times 1.5, and the run must differ from
+// the one with a pose every tick (the feed is really decimated), without any failsafe.
+TEST(Sil, SlowPoseFeedStillTracks) {
+  struct Case { const char* params; double inner, outer, limit; } cases[] = {
+      {"flight", 0, 0, 1.5 * 0.0094}, {"paper", 16000, 1000, 1.5 * 0.0100}};
+  for (const Case& k : cases) {
+    SilConfig c = config(2, k.params);
+    c.rate_inner_hz = k.inner;
+    c.rate_outer_hz = k.outer;
+    const SilSummary every = qc::sim::run_sil(c);
+    c.pose_rate_hz = 100;
+    const SilSummary slow = qc::sim::run_sil(c);
+    EXPECT_EQ(slow.pose_rate_hz, 100.0);
+    expect_tracking(slow, k.limit);
+    EXPECT_LT(slow.failsafe_time_s, 0.0) << k.params;
+    EXPECT_NE(slow.pos_rms[0], every.pos_rms[0]) << k.params;
+    EXPECT_GT(slow.att_rms[0], every.att_rms[0]) << k.params;  // the filter's attitude between poses
+  }
+}
+
 // The CSV writer formats numbers with std::to_chars; the rows must be those of an ostream with
 // precision(7) (the writer before), byte for byte, including special values.
 TEST(Sil, CsvRowsAsTheStreamWrote) {

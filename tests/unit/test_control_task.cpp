@@ -339,3 +339,22 @@ TEST(ControlTask, TiltTrigIsReusedOnlyWhileTheAnglesAreTheEstimates) {
   EXPECT_GT(missing, 20);  // both paths ran many times
   EXPECT_GT(accepted, 10);
 }
+
+TEST(ControlTask, HoldTimesKeepTheirMillisecondsAtAnyRate) {
+  using qc::app::ticks_at_rate;
+  EXPECT_EQ(ticks_at_rate(50, 1000.0f), 50u);      // the defaults are ticks at 1 kHz
+  EXPECT_EQ(ticks_at_rate(50, 16000.0f), 800u);    // qc_fw_paper16k: still 50 ms
+  EXPECT_EQ(ticks_at_rate(30000, 20000.0f), 600000u);
+  EXPECT_EQ(ticks_at_rate(50, 500.0f), 25u);
+  EXPECT_EQ(ticks_at_rate(1, 100.0f), 1u);         // never below one tick ...
+  EXPECT_EQ(ticks_at_rate(0, 16000.0f), 0u);       // ... but 0 (a detector off) stays off
+  qc::app::TaskConfig c;
+  c.inner_rate_hz = 16000.0f;
+  const qc::app::TaskConfig d = c;
+  qc::app::scale_hold_times(c);
+  EXPECT_EQ(c.sample_hold_ticks, 16 * d.sample_hold_ticks);
+  EXPECT_EQ(c.frozen_imu_ticks, 16 * d.frozen_imu_ticks);
+  EXPECT_EQ(c.loc_ticks, 16 * d.loc_ticks);
+  EXPECT_EQ(c.failsafe.descend_max_ticks, 16 * d.failsafe.descend_max_ticks);
+  EXPECT_EQ(c.outer_divider, d.outer_divider);  // rates and dividers are not hold times
+}

@@ -104,12 +104,7 @@ int main() {
   tc.outer_divider = QC_FW_OUTER_DIVIDER;
   tc.cycle_budget = clk.sysclk_hz / bc.inner_rate_hz;
   tc.telemetry_divider = bc.inner_rate_hz / 100u;  // 100 Hz frames at any inner rate
-  // The task's hold times are in ticks (defaults for 1 kHz): keep them the same in milliseconds.
-  const std::uint32_t ticks_per_ms = bc.inner_rate_hz / 1000u;
-  tc.sample_hold_ticks *= ticks_per_ms;
-  tc.frozen_imu_ticks *= ticks_per_ms;
-  tc.loc_ticks *= ticks_per_ms;
-  tc.failsafe.descend_max_ticks *= ticks_per_ms;
+  qc::app::scale_hold_times(tc);  // the task's hold times are ticks at 1 kHz: keep the milliseconds
   g_task = new (g_task_mem) Task(*g_hal, *params, tc);
 
   control_timer_start(clk.apb1_timer_hz, bc.inner_rate_hz, board::PRIO_CONTROL);

@@ -159,6 +159,7 @@ int main() {
   app::TaskConfig tc;
   tc.inner_rate_hz = float(kInnerHz);
   tc.outer_divider = kOuterDivider;
+  app::scale_hold_times(tc);  // as the SIL and the flight image
   g_task = new (g_task_mem) Task(*g_hal, *pf, tc);
   g_task->arm();
 

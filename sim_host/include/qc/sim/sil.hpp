@@ -20,6 +20,7 @@ struct SilConfig {
   ActuatorMode actuators = ActuatorMode::Rotors;
   double rate_inner_hz = 0;          // 0: the parameter set's default
   double rate_outer_hz = 0;
+  double pose_rate_hz = 0;           // pose feed rate; 0: a pose every tick (else it divides the inner rate)
   double duration_s = 20;
   double plant_dt_s = 1e-4;          // RK4 sub-step upper bound
   std::uint64_t seed = 1;
@@ -49,6 +50,7 @@ struct SilSummary {
   bool diverged = false;
   double diverged_at_s = -1;
   double rate_inner_hz = 0, rate_outer_hz = 0;
+  double pose_rate_hz = 0;  // the feed's rate (the inner rate when every tick)
   std::array<double, 2> window{};
   std::array<double, 3> pos_rms{}, pos_max{}, att_rms{};
   std::array<double, 3> pos_iae{}, att_iae{}, att_max{};  // IAE = integral |e| dt over the window

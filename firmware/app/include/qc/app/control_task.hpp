@@ -31,6 +31,19 @@ struct TaskConfig {
   FailsafeConfig failsafe{};
 };
 
+// The hold and detection times above are in ticks at 1 kHz: the same times in milliseconds at
+// inner_rate_hz (rounded, at least one tick). The board image and the SIL both apply it.
+inline std::uint32_t ticks_at_rate(std::uint32_t ticks_at_1khz, float inner_rate_hz) {
+  const float t = float(ticks_at_1khz) * (inner_rate_hz / 1000.0f) + 0.5f;
+  return ticks_at_1khz == 0 ? 0u : (t < 1.0f ? 1u : std::uint32_t(t));
+}
+inline void scale_hold_times(TaskConfig& c) {
+  c.sample_hold_ticks = ticks_at_rate(c.sample_hold_ticks, c.inner_rate_hz);
+  c.frozen_imu_ticks = ticks_at_rate(c.frozen_imu_ticks, c.inner_rate_hz);
+  c.loc_ticks = ticks_at_rate(c.loc_ticks, c.inner_rate_hz);
+  c.failsafe.descend_max_ticks = ticks_at_rate(c.failsafe.descend_max_ticks, c.inner_rate_hz);
+}
+
 struct TaskStats {
   std::uint32_t ticks = 0;
   std::uint32_t imu_faults = 0;   // non-finite or implausible IMU samples rejected
