@@ -55,12 +55,15 @@ void Stm32Hal::on_pose_uart() {
   pose_seq_ = pose_seq_ + 1;
 }
 
+// Both copy the sample only when a new one arrived (the task reads only fresh samples), so a
+// tick between pose frames does not copy 48 bytes with interrupts off.
 void Stm32Hal::read_imu(ImuSample& out) {
   irq_disable();
   const std::uint32_t seq = imu_seq_;
-  out = imu_latest_;
+  const bool fresh = seq != imu_seq_read_;
+  if (fresh) out = imu_latest_;
   irq_enable();
-  out.fresh = seq != imu_seq_read_;
+  out.fresh = fresh;
   if (out.fresh) imu_last_us_ = std::uint32_t(out.t_us);
   imu_seq_read_ = seq;
 }
@@ -68,9 +71,10 @@ void Stm32Hal::read_imu(ImuSample& out) {
 void Stm32Hal::read_pose(PoseSample& out) {
   irq_disable();
   const std::uint32_t seq = pose_seq_;
-  out = pose_latest_;
+  const bool fresh = seq != pose_seq_read_;
+  if (fresh) out = pose_latest_;
   irq_enable();
-  out.fresh = seq != pose_seq_read_;
+  out.fresh = fresh;
   if (out.fresh) {
     pose_last_us_ = std::uint32_t(out.t_us);
     crc_at_last_good_ = parser_.stats().crc_errors;

@@ -123,22 +123,25 @@ Reference<float> input_ref() {
   return r;
 }
 
+// As the flight HAL (board_hal.cpp): the sample is copied only when it is fresh.
 void BenchHal::read_imu(hal::ImuSample& out) {
+  out.fresh = g_bench_in.imu_fresh != 0;
+  if (!out.fresh) return;
   for (int i = 0; i < 3; ++i) {
     out.gyro[i] = g_bench_in.gyro[i];
     out.accel[i] = g_bench_in.accel[i];
   }
-  out.fresh = g_bench_in.imu_fresh != 0;
   out.t_us = 0;
 }
 
 void BenchHal::read_pose(hal::PoseSample& out) {
+  out.fresh = g_bench_in.pose_fresh != 0;
+  if (!out.fresh) return;
   for (int i = 0; i < 3; ++i) {
     out.pos[i] = g_bench_in.pose_pos[i];
     out.vel[i] = g_bench_in.pose_vel[i];
     out.euler[i] = g_bench_in.pose_euler[i];
   }
-  out.fresh = g_bench_in.pose_fresh != 0;
   out.t_us = 0;
 }
 
