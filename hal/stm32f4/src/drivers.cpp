@@ -174,7 +174,7 @@ bool Icm42688::init(std::uint32_t rate_hz) {
   gpio_af(board::IMU_MISO);
   gpio_af(board::IMU_MOSI);
   gpio_input(board::IMU_INT);
-  // Master, mode 3, f_PCLK2 / 8 = 10.5 MHz (ICM-42688-P: <= 24 MHz), software NSS.
+  // Master, mode 3, f_PCLK2 / 8 = 10.5 MHz for the configuration (ICM-42688-P: <= 24 MHz), software NSS.
   reg(board::IMU_SPI + spi::CR1) = spi::CR1_MSTR | spi::CR1_CPOL | spi::CR1_CPHA | spi::cr1_br(2) |
                                    spi::CR1_SSM | spi::CR1_SSI | spi::CR1_SPE;
   using namespace icm42688;
@@ -190,6 +190,12 @@ bool Icm42688::init(std::uint32_t rate_hz) {
   write_reg(ACCEL_CONFIG0, odr);   // FS_SEL 000: +-16 g
   write_reg(PWR_MGMT0, 0x0F);      // gyro + accel low-noise mode
   spin_us(300);                    // no register writes for 200 us after a mode change
+  // Data reads at f_PCLK2 / 4 = 21 MHz (the device's limit is 24 MHz): the EXTI ISR's 13-byte
+  // burst then takes ~5 us instead of ~10 us, which matters at the 16 kHz ODR. BR is changed
+  // with the SPI disabled (RM0090: not while a transfer is ongoing).
+  reg(board::IMU_SPI + spi::CR1) &= ~spi::CR1_SPE;
+  reg(board::IMU_SPI + spi::CR1) = (reg(board::IMU_SPI + spi::CR1) & ~spi::cr1_br(7)) | spi::cr1_br(1);
+  reg(board::IMU_SPI + spi::CR1) |= spi::CR1_SPE;
 
   // Data-ready: PC4 -> EXTI4, rising edge.
   const std::uint32_t cr = SYSCFG + syscfg::EXTICR1 + 4u * (board::IMU_EXTI_LINE / 4);
