@@ -18,6 +18,7 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
       dt_(T(1) / T(cfg.inner_rate_hz)),
       period_s_(1.0 / double(cfg.inner_rate_hz)),
       phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))),
+      att_filter_(attitude_filter_coeffs(AttitudeFilterParams<T>{}, dt_)),
       ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {}
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
@@ -72,7 +73,7 @@ template <class T> void ControlTask<T>::update_estimate() {
   if (pose_ok) set_tilt(trig_, x_.euler);
   x_.euler_rate = body_to_euler_rates(trig_, gyro_, est_.cos_theta_min);
   if (!pose_ok && have_pose_) {  // between (or across missing) pose samples: IMU-only attitude
-    x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, dt_);
+    x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_);
     x_.pos += x_.vel * dt_;
     set_tilt(trig_, x_.euler);  // the angles moved
   }

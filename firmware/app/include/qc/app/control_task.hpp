@@ -90,7 +90,7 @@ template <class T> class ControlTask {
   bool have_imu_ = false, have_pose_ = false;
   Vec3<T> gyro_ = zero3<T>();
   Vec3<T> accel_ = zero3<T>();
-  AttitudeFilterParams<T> att_filter_{};
+  AttitudeFilterCoeffs<T> att_filter_;  // from the default AttitudeFilterParams and dt_
   hal::ImuSample imu_in_{};    // the HAL's records, read into every tick (only `fresh` ones used)
   hal::PoseSample pose_in_{};
   hal::ActuatorCommand cmd_{};

@@ -5,7 +5,12 @@
 // and during a pose-loss descent).
 #pragma once
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <type_traits>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
@@ -26,22 +31,105 @@ template <class T> Vec3<T> tilt_from_accel(const Vec3<T>& f) {
   return Vec3<T>(roll, pitch, T(0));
 }
 
-// One period dt. Returns the new angles; non-finite or implausible accelerometer data is ignored.
+// The accelerometer test on |f|^2 as the filter first wrote it: |f| finite and within
+// tol_g of gravity.
+template <class T> bool near_1g_by_norm(T gravity, T tol_g, T norm2) {
+  const T norm = std::sqrt(norm2);
+  return std::isfinite(norm) && std::fabs(norm - gravity) < tol_g;
+}
+
+// The filter's per-configuration constants (parameters and period fixed at construction).
+// near_1g_by_norm(gravity, tol_g, n2) holds exactly for n2 in [norm2_lo, norm2_hi]: sqrt and
+// the subtraction are monotone, so the n2 it accepts are an interval of floats, whose ends are
+// found by bisection on the bit patterns (n2 >= 0, ordered as unsigned integers). The tick then
+// compares |f|^2 with them (no square root); NaN fails both comparisons, and +Inf (where the
+// sqrt test fails too) is above norm2_hi. If no accepted n2 is found (a non-positive tolerance,
+// non-finite gravity), by_norm2 is false, the interval is empty, and the tick runs the sqrt test.
+template <class T> struct AttitudeFilterCoeffs {
+  T dt = T(0);
+  T k = T(0);  // clamp(tilt_gain dt, 0, 1)
+  T gravity = T(0), tol_g = T(0);  // accel_tolerance * gravity
+  T norm2_lo = T(1), norm2_hi = T(0);
+  bool by_norm2 = false;
+};
+
+namespace detail {
+template <class T> using FloatBits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+template <class T> T float_from_bits(FloatBits<T> b) {
+  T x;
+  std::memcpy(&x, &b, sizeof x);
+  return x;
+}
+template <class T> FloatBits<T> float_bits(T x) {
+  FloatBits<T> b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+// The accepted n2 next to the rejected ones: `no` rejected and `yes` accepted (bit patterns of
+// non-negative values, either order), the accepted end of the boundary between them.
+template <class T> T accepted_end(T gravity, T tol_g, FloatBits<T> no, FloatBits<T> yes) {
+  while (no + 1 != yes && yes + 1 != no) {
+    const FloatBits<T> mid = no < yes ? no + (yes - no) / 2 : yes + (no - yes) / 2;
+    (near_1g_by_norm(gravity, tol_g, float_from_bits<T>(mid)) ? yes : no) = mid;
+  }
+  return float_from_bits<T>(yes);
+}
+}  // namespace detail
+
+// From the parameters and the period (the accepted interval of |f|^2 searched from g^2, or 0
+// when gravity is negative).
+template <class T> AttitudeFilterCoeffs<T> attitude_filter_coeffs(const AttitudeFilterParams<T>& p, T dt) {
+  AttitudeFilterCoeffs<T> c;
+  c.dt = dt;
+  c.k = clamp(p.tilt_gain * dt, T(0), T(1));
+  c.gravity = p.gravity;
+  c.tol_g = p.accel_tolerance * p.gravity;
+  for (const T inside : {p.gravity * p.gravity, T(0)}) {
+    if (!near_1g_by_norm(c.gravity, c.tol_g, inside)) continue;
+    const auto in = detail::float_bits(inside);
+    c.norm2_lo = near_1g_by_norm(c.gravity, c.tol_g, T(0))
+                     ? T(0)
+                     : detail::accepted_end(c.gravity, c.tol_g, detail::float_bits(T(0)), in);
+    c.norm2_hi = detail::accepted_end(c.gravity, c.tol_g, detail::float_bits(std::numeric_limits<T>::infinity()), in);
+    c.by_norm2 = true;
+    break;
+  }
+  return c;
+}
+
+// One period c.dt. Returns the new angles; non-finite or implausible accelerometer data is
+// ignored. In scalars (registers) and always inlined into its caller.
+template <class T>
+QC_ALWAYS_INLINE Vec3<T> attitude_filter_step(const AttitudeFilterCoeffs<T>& c, const Vec3<T>& euler,
+                                              const Vec3<T>& euler_rate, const Vec3<T>& accel) {
+  T e0 = euler(0) + euler_rate(0) * c.dt, e1 = euler(1) + euler_rate(1) * c.dt;
+  T e2 = euler(2) + euler_rate(2) * c.dt;
+  if (QC_UNLIKELY(!(std::fabs(e2) < kPi<T>))) e2 = wrap_pi(e2);  // wrap_pi returns any a in (-pi, pi) as is
+  const T n2 = accel.squaredNorm();  // norm() is sqrt(squaredNorm())
+  bool near_1g = n2 >= c.norm2_lo && n2 <= c.norm2_hi;
+  if (QC_UNLIKELY(!near_1g)) near_1g = !c.by_norm2 && near_1g_by_norm(c.gravity, c.tol_g, n2);
+  if (!QC_UNLIKELY(!near_1g)) {  // the common case laid out inline
+    const Vec3<T> tilt = tilt_from_accel(accel);
+    T d0 = tilt(0) - e0;
+    if (QC_UNLIKELY(!(std::fabs(d0) < kPi<T>))) d0 = wrap_pi(d0);
+    e0 += c.k * d0;
+    e1 += c.k * (tilt(1) - e1);
+  }
+  // One test for the three: a sum with a non-finite term is not finite (a finite sum that
+  // overflows only takes the exact per-angle path).
+  if (QC_UNLIKELY(!std::isfinite((e0 - e1) + e2))) {
+    if (!std::isfinite(e0)) e0 = T(0);
+    if (!std::isfinite(e1)) e1 = T(0);
+    if (!std::isfinite(e2)) e2 = T(0);
+  }
+  return Vec3<T>(e0, e1, e2);
+}
+
+// The same from the parameters and dt (coefficients taken per call).
 template <class T>
 Vec3<T> attitude_filter_step(const AttitudeFilterParams<T>& p, const Vec3<T>& euler, const Vec3<T>& euler_rate,
                              const Vec3<T>& accel, T dt) {
-  Vec3<T> e = euler + euler_rate * dt;
-  e(2) = wrap_pi(e(2));
-  const T norm = accel.norm();
-  if (std::isfinite(norm) && std::fabs(norm - p.gravity) < p.accel_tolerance * p.gravity) {
-    const Vec3<T> tilt = tilt_from_accel(accel);
-    const T k = clamp(p.tilt_gain * dt, T(0), T(1));
-    e(0) += k * wrap_pi(tilt(0) - e(0));
-    e(1) += k * (tilt(1) - e(1));
-  }
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(e(i))) e(i) = T(0);
-  return e;
+  return attitude_filter_step(attitude_filter_coeffs(p, dt), euler, euler_rate, accel);
 }
 
 }  // namespace qc
