@@ -339,3 +339,47 @@ TEST(ControlTask, TiltTrigIsReusedOnlyWhileTheAnglesAreTheEstimates) {
   EXPECT_GT(missing, 20);  // both paths ran many times
   EXPECT_GT(accepted, 10);
 }
+
+namespace {
+// next_mode as first written (the switch alone, without the Armed-and-healthy fast path).
+qc::app::FlightMode reference_next_mode(const qc::app::FailsafeConfig& cfg, qc::app::FailsafeState& st,
+                                        const qc::app::Health& h) {
+  using qc::app::FlightMode;
+  FlightMode next = st.mode;
+  switch (st.mode) {
+    case FlightMode::Armed:
+      if (!h.imu_ok || h.loss_of_control) next = FlightMode::Failsafe;
+      else if (!h.pose_ok) next = FlightMode::Descend;
+      break;
+    case FlightMode::Descend:
+      if (!h.imu_ok || h.loss_of_control || st.ticks_in_mode >= cfg.descend_max_ticks) next = FlightMode::Failsafe;
+      break;
+    case FlightMode::Disarmed:
+    case FlightMode::Failsafe:
+      break;
+  }
+  st.ticks_in_mode = next == st.mode ? st.ticks_in_mode + 1 : 0;
+  st.mode = next;
+  return next;
+}
+}  // namespace
+
+// Every mode x health record x tick count around the descent limit: same mode and same count.
+TEST(Failsafe, NextModeIsTheTransitionTable) {
+  using qc::app::FlightMode;
+  qc::app::FailsafeConfig cfg;
+  cfg.descend_max_ticks = 7;
+  for (const FlightMode mode : {FlightMode::Disarmed, FlightMode::Armed, FlightMode::Descend, FlightMode::Failsafe})
+    for (int bits = 0; bits < 8; ++bits)
+      for (const std::uint32_t ticks : {0u, 1u, 6u, 7u, 8u, 0xffffffffu}) {
+        qc::app::Health h;
+        h.imu_ok = bits & 1;
+        h.pose_ok = bits & 2;
+        h.loss_of_control = bits & 4;
+        qc::app::FailsafeState a{mode, ticks}, b{mode, ticks};
+        const FlightMode got = qc::app::next_mode(cfg, a, h), want = reference_next_mode(cfg, b, h);
+        EXPECT_EQ(got, want) << int(mode) << " " << bits << " " << ticks;
+        EXPECT_EQ(a.mode, b.mode);
+        EXPECT_EQ(a.ticks_in_mode, b.ticks_in_mode);
+      }
+}

@@ -27,8 +27,9 @@ template <class T> void ControlTask<T>::update_estimate() {
   hal::ImuSample& imu = imu_in_;  // members: no zeroing of the records every tick
   hal_.read_imu(imu);
   ++imu_age_;
-  if (imu.fresh && cfg_.frozen_imu_ticks > 0) {  // a stuck sensor repeats its bits exactly
-    const bool same = have_last_gyro_ && imu.gyro[0] == last_gyro_[0] && imu.gyro[1] == last_gyro_[1] &&
+  if (QC_LIKELY(imu.fresh && cfg_.frozen_imu_ticks > 0)) {  // a stuck sensor repeats its bits exactly
+    // x first: it differs on almost every tick (last_gyro_ is zero until have_last_gyro_)
+    const bool same = QC_UNLIKELY(imu.gyro[0] == last_gyro_[0]) && have_last_gyro_ && imu.gyro[1] == last_gyro_[1] &&
                       imu.gyro[2] == last_gyro_[2];
     frozen_count_ = same ? frozen_count_ + 1 : 0;
     have_last_gyro_ = true;
@@ -82,8 +83,9 @@ template <class T> void ControlTask<T>::update_estimate() {
 }
 
 // Loss of control: tilt or Euler rate beyond the limits for loc_ticks consecutive ticks.
-template <class T> bool ControlTask<T>::loss_of_control() {
-  const bool beyond = std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad) || std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad) ||
+template <class T> QC_ALWAYS_INLINE bool ControlTask<T>::loss_of_control() {  // inlined into tick()
+  // | not ||: the three tests are evaluated anyway on the common (in-limits) tick, without branches.
+  const bool beyond = (std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad)) | (std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad)) |
                       !(x_.euler_rate.cwiseAbs().maxCoeff() <= T(cfg_.loc_rate_rad_s));
   loc_count_ = beyond ? loc_count_ + 1 : 0;
   return loc_count_ >= cfg_.loc_ticks;

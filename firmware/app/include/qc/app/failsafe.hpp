@@ -7,6 +7,8 @@
 #pragma once
 #include <cstdint>
 
+#include "qc/core/compiler.hpp"
+
 namespace qc::app {
 
 enum class FlightMode : std::uint8_t { Disarmed = 0, Armed = 1, Descend = 2, Failsafe = 3 };
@@ -27,6 +29,11 @@ struct FailsafeState {
 };
 
 inline FlightMode next_mode(const FailsafeConfig& cfg, FailsafeState& st, const Health& h) {
+  // The common tick first, on the fall-through path: Armed and healthy stays Armed.
+  if (QC_LIKELY(st.mode == FlightMode::Armed && h.imu_ok && h.pose_ok && !h.loss_of_control)) {
+    ++st.ticks_in_mode;
+    return st.mode;
+  }
   FlightMode next = st.mode;
   switch (st.mode) {
     case FlightMode::Armed:

@@ -108,7 +108,7 @@ QC_ALWAYS_INLINE Vec3<T> attitude_filter_step(const AttitudeFilterCoeffs<T>& c, 
   const T n2 = accel.squaredNorm();  // norm() is sqrt(squaredNorm())
   bool near_1g = n2 >= c.norm2_lo && n2 <= c.norm2_hi;
   if (QC_UNLIKELY(!near_1g)) near_1g = !c.by_norm2 && near_1g_by_norm(c.gravity, c.tol_g, n2);
-  if (!QC_UNLIKELY(!near_1g)) {  // the common case laid out inline
+  if (QC_LIKELY(near_1g)) {
     const Vec3<T> tilt = tilt_from_accel(accel);
     T d0 = tilt(0) - e0;
     if (QC_UNLIKELY(!(std::fabs(d0) < kPi<T>))) d0 = wrap_pi(d0);

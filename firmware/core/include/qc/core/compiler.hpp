@@ -11,8 +11,10 @@
 #define QC_RESTRICT __restrict__
 // Branch layout hint only (the value is unchanged): the unlikely side leaves the fall-through path.
 #define QC_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#define QC_LIKELY(x) __builtin_expect(!!(x), 1)  // the likely side stays on the fall-through path
 #else
 #define QC_ALWAYS_INLINE inline
 #define QC_RESTRICT
 #define QC_UNLIKELY(x) (x)
+#define QC_LIKELY(x) (x)
 #endif
