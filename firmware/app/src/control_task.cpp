@@ -25,7 +25,11 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
 // estimate (attitude by the Euler rates, position by the velocity) for a bounded time.
 template <class T> void ControlTask<T>::update_estimate() {
   hal::ImuSample& imu = imu_in_;  // members: no zeroing of the records every tick
+  hal::PoseSample& pose = pose_in_;
   hal_.read_imu(imu);
+  // Both reads (in this order) before any use: no call between the IMU's validation and the
+  // kinematics, so the compiler keeps the gyro and accelerometer in registers across them.
+  hal_.read_pose(pose);
   ++imu_age_;
   if (QC_LIKELY(imu.fresh && cfg_.frozen_imu_ticks > 0)) {  // a stuck sensor repeats its bits exactly
     // x first: it differs on almost every tick (last_gyro_ is zero until have_last_gyro_)
@@ -50,8 +54,6 @@ template <class T> void ControlTask<T>::update_estimate() {
       ++stats_.imu_faults;
     }
   }
-  hal::PoseSample& pose = pose_in_;
-  hal_.read_pose(pose);
   ++pose_age_;
   bool pose_ok = false;
   if (pose.fresh) {
