@@ -137,9 +137,13 @@ template <class T> void ControlTask<T>::tick() {
   const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_, trig_);
 
   cmd_.armed = mode == FlightMode::Armed || mode == FlightMode::Descend;
-  for (int i = 0; i < 4; ++i) {
-    cmd_.rotor_rad_s[i] = cmd_.armed ? float(in.mixer.rotor_speed(i)) : 0.0f;
-    cmd_.u[i] = cmd_.armed ? float(in.u_cmd(i)) : 0.0f;
+  if (QC_LIKELY(cmd_.armed)) {  // the flying tick on the fall-through path
+    for (int i = 0; i < 4; ++i) {
+      cmd_.rotor_rad_s[i] = float(in.mixer.rotor_speed(i));
+      cmd_.u[i] = float(in.u_cmd(i));
+    }
+  } else {
+    for (int i = 0; i < 4; ++i) cmd_.rotor_rad_s[i] = cmd_.u[i] = 0.0f;
   }
   hal_.write_actuators(cmd_);
   hal_.kick_watchdog();
