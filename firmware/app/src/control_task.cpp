@@ -100,7 +100,7 @@ template <class T> void ControlTask<T>::tick() {
   h.imu_ok = have_imu_ && imu_age_ <= cfg_.sample_hold_ticks;
   h.pose_ok = have_pose_ && pose_age_ <= cfg_.sample_hold_ticks;
   h.loss_of_control = loss_of_control();
-  if (h.loss_of_control && stats_.loss_of_control_tick == 0 && fs_.mode != FlightMode::Disarmed)
+  if (QC_UNLIKELY(h.loss_of_control) && stats_.loss_of_control_tick == 0 && fs_.mode != FlightMode::Disarmed)
     stats_.loss_of_control_tick = stats_.ticks;
   const FlightMode before = fs_.mode;
   const FlightMode mode = next_mode(cfg_.failsafe, fs_, h);
