@@ -18,16 +18,22 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
       dt_(T(1) / T(cfg.inner_rate_hz)),
       period_s_(1.0 / double(cfg.inner_rate_hz)),
       phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))),
+      att_filter_(attitude_filter_coeffs(AttitudeFilterParams<T>{}, dt_)),
       ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {}
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
 // estimate (attitude by the Euler rates, position by the velocity) for a bounded time.
 template <class T> void ControlTask<T>::update_estimate() {
   hal::ImuSample& imu = imu_in_;  // members: no zeroing of the records every tick
+  hal::PoseSample& pose = pose_in_;
   hal_.read_imu(imu);
+  // Both reads (in this order) before any use: no call between the IMU's validation and the
+  // kinematics, so the compiler keeps the gyro and accelerometer in registers across them.
+  hal_.read_pose(pose);
   ++imu_age_;
-  if (imu.fresh && cfg_.frozen_imu_ticks > 0) {  // a stuck sensor repeats its bits exactly
-    const bool same = have_last_gyro_ && imu.gyro[0] == last_gyro_[0] && imu.gyro[1] == last_gyro_[1] &&
+  if (QC_LIKELY(imu.fresh && cfg_.frozen_imu_ticks > 0)) {  // a stuck sensor repeats its bits exactly
+    // x first: it differs on almost every tick (last_gyro_ is zero until have_last_gyro_)
+    const bool same = QC_UNLIKELY(imu.gyro[0] == last_gyro_[0]) && have_last_gyro_ && imu.gyro[1] == last_gyro_[1] &&
                       imu.gyro[2] == last_gyro_[2];
     frozen_count_ = same ? frozen_count_ + 1 : 0;
     have_last_gyro_ = true;
@@ -48,8 +54,6 @@ template <class T> void ControlTask<T>::update_estimate() {
       ++stats_.imu_faults;
     }
   }
-  hal::PoseSample& pose = pose_in_;
-  hal_.read_pose(pose);
   ++pose_age_;
   bool pose_ok = false;
   if (pose.fresh) {
@@ -72,7 +76,7 @@ template <class T> void ControlTask<T>::update_estimate() {
   if (pose_ok) set_tilt(trig_, x_.euler);
   x_.euler_rate = body_to_euler_rates(trig_, gyro_, est_.cos_theta_min);
   if (!pose_ok && have_pose_) {  // between (or across missing) pose samples: IMU-only attitude
-    x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, dt_);
+    x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_);
     x_.pos += x_.vel * dt_;
     set_tilt(trig_, x_.euler);  // the angles moved
   }
@@ -81,8 +85,9 @@ template <class T> void ControlTask<T>::update_estimate() {
 }
 
 // Loss of control: tilt or Euler rate beyond the limits for loc_ticks consecutive ticks.
-template <class T> bool ControlTask<T>::loss_of_control() {
-  const bool beyond = std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad) || std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad) ||
+template <class T> QC_ALWAYS_INLINE bool ControlTask<T>::loss_of_control() {  // inlined into tick()
+  // | not ||: the three tests are evaluated anyway on the common (in-limits) tick, without branches.
+  const bool beyond = (std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad)) | (std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad)) |
                       !(x_.euler_rate.cwiseAbs().maxCoeff() <= T(cfg_.loc_rate_rad_s));
   loc_count_ = beyond ? loc_count_ + 1 : 0;
   return loc_count_ >= cfg_.loc_ticks;
@@ -95,7 +100,7 @@ template <class T> void ControlTask<T>::tick() {
   h.imu_ok = have_imu_ && imu_age_ <= cfg_.sample_hold_ticks;
   h.pose_ok = have_pose_ && pose_age_ <= cfg_.sample_hold_ticks;
   h.loss_of_control = loss_of_control();
-  if (h.loss_of_control && stats_.loss_of_control_tick == 0 && fs_.mode != FlightMode::Disarmed)
+  if (QC_UNLIKELY(h.loss_of_control) && stats_.loss_of_control_tick == 0 && fs_.mode != FlightMode::Disarmed)
     stats_.loss_of_control_tick = stats_.ticks;
   const FlightMode before = fs_.mode;
   const FlightMode mode = next_mode(cfg_.failsafe, fs_, h);
@@ -132,9 +137,13 @@ template <class T> void ControlTask<T>::tick() {
   const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_, trig_);
 
   cmd_.armed = mode == FlightMode::Armed || mode == FlightMode::Descend;
-  for (int i = 0; i < 4; ++i) {
-    cmd_.rotor_rad_s[i] = cmd_.armed ? float(in.mixer.rotor_speed(i)) : 0.0f;
-    cmd_.u[i] = cmd_.armed ? float(in.u_cmd(i)) : 0.0f;
+  if (QC_LIKELY(cmd_.armed)) {  // the flying tick on the fall-through path
+    for (int i = 0; i < 4; ++i) {
+      cmd_.rotor_rad_s[i] = float(in.mixer.rotor_speed(i));
+      cmd_.u[i] = float(in.u_cmd(i));
+    }
+  } else {
+    for (int i = 0; i < 4; ++i) cmd_.rotor_rad_s[i] = cmd_.u[i] = 0.0f;
   }
   hal_.write_actuators(cmd_);
   hal_.kick_watchdog();
