@@ -31,3 +31,35 @@ TEST(CommandFilter, StartsOnTheInputWithoutTransient) {
   EXPECT_FLOAT_EQ(out.value, 0.3f);
   EXPECT_FLOAT_EQ(out.rate, 0.0f);
 }
+
+// command_filter_step2 is two command_filter_step calls (bit for bit): started or not, each
+// start on its own input, and the non-finite fallbacks (x1 -> r, x2 -> 0) element by element.
+TEST(CommandFilter, PairedStepIsTwoSingleStepsExactly) {
+  const auto c = qc::command_filter_discretise(qc::CommandFilterParams<float>{}, 1.0f / 16000.0f);
+  const float inf = INFINITY, nan = std::nanf("");
+  const float ra[] = {0.3f, -0.1f, 0.2f, 3e38f, inf, 0.05f, nan, 0.0f, -0.4f};
+  const float rb[] = {-0.2f, 0.4f, 0.25f, 0.1f, 0.0f, -inf, 0.1f, nan, 0.3f};
+  for (int start_b = 0; start_b < 2; ++start_b) {
+    qc::CommandFilterState<float> a1, b1, a2, b2;
+    if (start_b) {  // b already running, a not
+      qc::command_filter_step(c, b1, 0.7f);
+      qc::command_filter_step(c, b2, 0.7f);
+    }
+    for (int k = 0; k < 9; ++k) {
+      const auto ea = qc::command_filter_step(c, a1, ra[k]);
+      const auto eb = qc::command_filter_step(c, b1, rb[k]);
+      qc::FilteredCommand<float> ga{}, gb{};
+      qc::command_filter_step2(c, a2, b2, ra[k], rb[k], ga, gb);
+      const float want[] = {ea.value, ea.rate, ea.acc, eb.value, eb.rate, eb.acc, a1.x1, a1.x2, b1.x1, b1.x2};
+      const float got[] = {ga.value, ga.rate, ga.acc, gb.value, gb.rate, gb.acc, a2.x1, a2.x2, b2.x1, b2.x2};
+      for (int i = 0; i < 10; ++i) {
+        if (std::isnan(want[i])) {
+          EXPECT_TRUE(std::isnan(got[i])) << "k " << k << " i " << i;
+        } else {
+          EXPECT_EQ(got[i], want[i]) << "k " << k << " i " << i;
+        }
+      }
+      EXPECT_TRUE(a2.started && b2.started);
+    }
+  }
+}

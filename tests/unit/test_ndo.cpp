@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "qc/core/ndo.hpp"
 
@@ -126,4 +127,100 @@ TEST(Ndo, ObserverStateIsEstimateLessGainTimesX2) {
   const Vec3<double> z = qc::ndo_observer_state(c, st);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(z(i) + c.gain(i) * st.x2_prev(i), st.d_hat(i), 1e-12);
   EXPECT_NEAR(z(0), st.d_hat(0) - 15.0 * 2.0, 1e-12);  // X2(0) = 0.5 * 4, L = 15
+}
+
+// ndo_keep_sample: X2 and f kept for the next period, each non-finite element as 0.
+TEST(Ndo, KeptSampleZeroesOnlyNonFiniteElements) {
+  qc::NdoState<float> st;
+  const float nan = std::nanf("");
+  qc::ndo_keep_sample(st, Vec3<float>(1, 2, 3), Vec3<float>(-1, -2, -3));
+  EXPECT_EQ(st.x2_prev, Vec3<float>(1, 2, 3));
+  EXPECT_EQ(st.f_prev, Vec3<float>(-1, -2, -3));
+  qc::ndo_keep_sample(st, Vec3<float>(nan, 2, INFINITY), Vec3<float>(-1, -INFINITY, 3e38f));
+  EXPECT_EQ(st.x2_prev, Vec3<float>(0, 2, 0));
+  EXPECT_EQ(st.f_prev, Vec3<float>(-1, 0, 3e38f));
+  qc::ndo_keep_sample(st, Vec3<float>(3e38f, 3e38f, 1), Vec3<float>(0, 0, 0));  // sum overflows, all finite
+  EXPECT_EQ(st.x2_prev, Vec3<float>(3e38f, 3e38f, 1));
+}
+
+// A non-finite X2 or f with a started NDO: the estimate stays finite and the kept sample has
+// the non-finite elements as 0, the finite ones as given (also when d_hat is finite-looking).
+TEST(Ndo, NonFiniteSampleIsNotKept) {
+  const auto c = qc::ndo_discretise(qc::NdoParams<float>{}, 1e-3f);
+  for (int i = 0; i < 3; ++i) {
+    qc::NdoState<float> st;
+    qc::ndo_update(c, st, Vec3<float>(0.1f, 0.2f, 0.3f), kZero, kZero);
+    Vec3<float> x2(0.2f, 0.3f, 0.4f), f(0.5f, -0.5f, 0.25f);
+    x2(i) = INFINITY;
+    f((i + 1) % 3) = std::nanf("");
+    const auto d = qc::ndo_update(c, st, x2, f, kZero);
+    for (int j = 0; j < 3; ++j) EXPECT_TRUE(std::isfinite(d(j)));
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(st.x2_prev(j), j == i ? 0.0f : x2(j));
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(st.f_prev(j), j == (i + 1) % 3 ? 0.0f : f(j));
+  }
+}
+
+namespace {
+// The update as first written (bound and fallbacks on every path), for the fast paths to match.
+void reference_update(const qc::NdoCoeffs<float>& c, qc::NdoState<float>& st, const Vec3<float>& x2,
+                      const Vec3<float>& f, const Vec3<float>& u) {
+  if (st.started) {
+    const Vec3<float> x2dot = (x2 - st.x2_prev) * c.rate;
+    const Vec3<float> innovation = x2dot - 0.5f * (st.f_prev + f) - u;
+    st.d_hat = c.decay.cwiseProduct(st.d_hat) + c.gain_of_innovation.cwiseProduct(innovation);
+  } else {
+    st.d_hat = Vec3<float>::Zero();
+    st.started = true;
+  }
+  for (int i = 0; i < 3; ++i) st.d_hat(i) = qc::finite_clamp(st.d_hat(i), c.estimate_limit);
+  for (int i = 0; i < 3; ++i) {
+    st.x2_prev(i) = std::isfinite(x2(i)) ? x2(i) : 0.0f;
+    st.f_prev(i) = std::isfinite(f(i)) ? f(i) : 0.0f;
+  }
+}
+}  // namespace
+
+// ndo_update's common path (no bound acting), bound path and fallbacks give the reference's
+// bits, for any bound (also 0, negative, infinite, NaN) and non-finite samples.
+TEST(Ndo, FastPathsMatchTheBoundAndFallbacksOnEveryPath) {
+  const float inf = INFINITY, nan = std::nanf("");
+  const float limits[] = {1e3f, 0.05f, 0.0f, -1.0f, inf, nan};
+  const Vec3<float> x2s[] = {{0.1f, -0.2f, 0.3f}, {0.5f, 0.4f, -0.6f}, {nan, 0.1f, 0.2f}, {0.2f, inf, -0.1f},
+                             {3e38f, -3e38f, 3e38f}, {0.3f, 0.2f, 0.1f}, {0.1f, 0.1f, 0.1f}};
+  const Vec3<float> fs[] = {{0.0f, 0.1f, -0.1f}, {1.0f, -1.0f, 0.5f}, {0.2f, 0.2f, 0.2f}, {0.0f, 0.0f, nan},
+                            {0.0f, 0.0f, 0.0f}, {-inf, 0.0f, 0.0f}, {0.1f, 0.0f, 0.0f}};
+  for (const float lim : limits) {
+    qc::NdoParams<float> p;
+    p.estimate_limit = lim;
+    const auto c = qc::ndo_discretise(p, 1.0f / 16000.0f);
+    qc::NdoState<float> got, want;
+    for (int k = 0; k < 7; ++k) {
+      const Vec3<float> u(0.5f * k, -0.25f, 1.0f);
+      qc::ndo_update(c, got, x2s[k], fs[k], u);
+      reference_update(c, want, x2s[k], fs[k], u);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(std::memcmp(&got.d_hat(i), &want.d_hat(i), sizeof(float)), 0) << lim << " k " << k << " i " << i;
+        EXPECT_EQ(std::memcmp(&got.x2_prev(i), &want.x2_prev(i), sizeof(float)), 0) << lim << " k " << k;
+        EXPECT_EQ(std::memcmp(&got.f_prev(i), &want.f_prev(i), sizeof(float)), 0) << lim << " k " << k;
+      }
+    }
+  }
+}
+
+// ndo_bound: a finite d is bounded element by element and X2, f kept as given; a non-finite
+// d takes the fallbacks (non-finite elements of d, X2, f as 0).
+TEST(Ndo, BoundClampsFiniteEstimateAndFallsBackOnNonFinite) {
+  qc::NdoParams<float> p;
+  p.estimate_limit = 2.0f;
+  const auto c = qc::ndo_discretise(p, 1e-3f);
+  qc::NdoState<float> st;
+  const float nan = std::nanf("");
+  qc::ndo_bound(c, st, Vec3<float>(3.0f, -5.0f, 1.5f), Vec3<float>(1, 2, 3), Vec3<float>(4, 5, 6));
+  EXPECT_EQ(st.d_hat, Vec3<float>(2.0f, -2.0f, 1.5f));
+  EXPECT_EQ(st.x2_prev, Vec3<float>(1, 2, 3));
+  EXPECT_EQ(st.f_prev, Vec3<float>(4, 5, 6));
+  qc::ndo_bound(c, st, Vec3<float>(nan, -5.0f, INFINITY), Vec3<float>(nan, 2, 3), Vec3<float>(4, -INFINITY, 6));
+  EXPECT_EQ(st.d_hat, Vec3<float>(0.0f, -2.0f, 0.0f));
+  EXPECT_EQ(st.x2_prev, Vec3<float>(0, 2, 3));
+  EXPECT_EQ(st.f_prev, Vec3<float>(4, 0, 6));
 }

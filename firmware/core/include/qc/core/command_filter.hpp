@@ -80,4 +80,41 @@ FilteredCommand<T> command_filter_step(const CommandFilterCoeffs<T>& c, CommandF
   return {st.x1, st.x2, c.wn2 * (r - st.x1) - c.two_zeta_wn * st.x2};
 }
 
+// Two filters with the same coefficients stepped together (the roll and pitch commands): the
+// same results as two command_filter_step calls, with one start check and one finiteness
+// check on the common path (a finite sum means every element is finite).
+template <class T>
+void command_filter_step2(const CommandFilterCoeffs<T>& c, CommandFilterState<T>& QC_RESTRICT sa,
+                          CommandFilterState<T>& QC_RESTRICT sb, T ra, T rb, FilteredCommand<T>& QC_RESTRICT a,
+                          FilteredCommand<T>& QC_RESTRICT b) {
+  if (QC_UNLIKELY(!(sa.started && sb.started))) {
+    if (!sa.started) {
+      sa.x1 = ra;
+      sa.x2 = T(0);
+      sa.started = true;
+    }
+    if (!sb.started) {
+      sb.x1 = rb;
+      sb.x2 = T(0);
+      sb.started = true;
+    }
+  }
+  T xa1 = c.a11 * sa.x1 + c.a12 * sa.x2 + c.b1 * ra;
+  T xa2 = c.a21 * sa.x1 + c.a22 * sa.x2 + c.b2 * ra;
+  T xb1 = c.a11 * sb.x1 + c.a12 * sb.x2 + c.b1 * rb;
+  T xb2 = c.a21 * sb.x1 + c.a22 * sb.x2 + c.b2 * rb;
+  if (QC_UNLIKELY(!std::isfinite((xa1 + xa2) + (xb1 + xb2)))) {
+    xa1 = std::isfinite(xa1) ? xa1 : ra;
+    xa2 = std::isfinite(xa2) ? xa2 : T(0);
+    xb1 = std::isfinite(xb1) ? xb1 : rb;
+    xb2 = std::isfinite(xb2) ? xb2 : T(0);
+  }
+  sa.x1 = xa1;
+  sa.x2 = xa2;
+  sb.x1 = xb1;
+  sb.x2 = xb2;
+  a = {xa1, xa2, c.wn2 * (ra - xa1) - c.two_zeta_wn * xa2};
+  b = {xb1, xb2, c.wn2 * (rb - xb1) - c.two_zeta_wn * xb2};
+}
+
 }  // namespace qc

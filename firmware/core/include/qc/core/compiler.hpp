@@ -11,8 +11,11 @@
 #define QC_RESTRICT __restrict__
 // Branch layout hint only (the value is unchanged): the unlikely side leaves the fall-through path.
 #define QC_UNLIKELY(x) __builtin_expect(!!(x), 0)
+// Keeps a rarely taken path out of its caller (its register needs do not cost the common path).
+#define QC_NOINLINE __attribute__((noinline))
 #else
 #define QC_ALWAYS_INLINE inline
 #define QC_RESTRICT
 #define QC_UNLIKELY(x) (x)
+#define QC_NOINLINE
 #endif

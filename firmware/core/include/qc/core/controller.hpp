@@ -32,7 +32,6 @@ template <class T> struct ControllerState {
   CommandFilterState<T> filter_phi{}, filter_theta{};
   Vec4<T> motor_model = zero4<T>();  // modelled rotor speeds (NdoInput::Achieved)
   bool motor_model_started = false;
-  Vec3<T> u_att_applied = zero3<T>();  // attitude U applied over the period just ended
   Vec3<T> v_sum = zero3<T>();          // sum of applied [Ux Uy Uz] since the last outer step
   std::uint32_t v_count = 0;
   IbsSmcState<T> ibs_attitude{}, ibs_position{};  // IBS-SMC integrators (ControllerKind::IbsSmc)
@@ -118,51 +117,34 @@ template <class T> class Controller {
   }
   const InnerOutput<T>& inner_step(const State<T>& x, const Reference<T>& ref, const EulerTrig<T>& trig) {
     InnerOutput<T>& o = st_.inner;
-    const FilteredCommand<T> phi = command_filter_step(filter_, st_.filter_phi, st_.outer.thrust.phi_d);
-    const FilteredCommand<T> theta =
-        command_filter_step(filter_, st_.filter_theta, st_.outer.thrust.theta_d);
+    FilteredCommand<T> phi, theta;
+    command_filter_step2(filter_, st_.filter_phi, st_.filter_theta, st_.outer.thrust.phi_d, st_.outer.thrust.theta_d,
+                         phi, theta);
     o.ref.angle = Vec3<T>(phi.value, theta.value, ref.yaw);
     o.ref.rate = Vec3<T>(phi.rate, theta.rate, ref.yaw_rate);
     o.ref.acc = Vec3<T>(phi.acc, theta.acc, ref.yaw_acc);
 
     const Vec3<T> drift = attitude_drift(model_, x.euler_rate);
-    o.d_hat = ndo_update(ndo_att_, st_.ndo_attitude, x.euler_rate, drift, st_.u_att_applied);
+    // The attitude U applied over the period just ended: the previous tick's o.u_applied.
+    const Vec3<T> u_att_applied = o.u_applied.template head<3>();
+    o.d_hat = ndo_update(ndo_att_, st_.ndo_attitude, x.euler_rate, drift, u_att_applied);
     // The paper's law first, by a compare (no jump table on its path); the zero d_hat the
     // baselines without an NDO take is built only on their paths.
-    if (p_.controller == ControllerKind::Nftsmc) {
-      attitude_nftsmc(attitude_, x.euler, x.euler_rate, o.ref, drift, o.d_hat, o.law);
+    if (QC_UNLIKELY(p_.controller != ControllerKind::Nftsmc)) {
+      baseline_attitude_law(x, drift);
     } else {
-      switch (p_.controller) {
-        case ControllerKind::Nftsmc:
-          break;
-        case ControllerKind::IbsSmc:
-          o.law = attitude_ibs_smc(p_.ibs_attitude, st_.ibs_attitude, x.euler, x.euler_rate, o.ref, drift,
-                                   zero3<T>());
-          break;
-        case ControllerKind::Smc:
-          o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, zero3<T>());
-          break;
-        case ControllerKind::SmcNdo:
-          o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
-          break;
-      }
+      attitude_nftsmc(attitude_, x.euler, x.euler_rate, o.ref, drift, o.d_hat, o.law);
     }
-    o.u_cmd = Vec4<T>(o.law.u(0), o.law.u(1), o.law.u(2), st_.outer.thrust.u4);
+    const bool commanded = p_.ndo_input == NdoInput::Commanded;
+    const T u4 = st_.outer.thrust.u4;
+    o.u_cmd = Vec4<T>(o.law.u(0), o.law.u(1), o.law.u(2), u4);
+    if (commanded) o.u_applied = o.u_cmd;  // stored here, while the values are in registers
     mix(mixer_, o.u_cmd, o.mixer);
-    if (p_.controller == ControllerKind::IbsSmc) {
-      // Anti-windup: roll/pitch freeze on mixer roll/pitch saturation, yaw on yaw saturation.
-      const T lim = p_.ibs_attitude.output_limit;
-      const MixerSaturation& ms = o.mixer.saturation;
-      const bool sat[3] = {ms.roll_pitch || !(std::fabs(o.law.u(0)) < lim),
-                           ms.roll_pitch || !(std::fabs(o.law.u(1)) < lim),
-                           ms.yaw || ms.roll_pitch || !(std::fabs(o.law.u(2)) < lim)};
-      ibs_advance(st_.ibs_attitude, p_.ibs_attitude.gains, o.law.e, inner_dt_, sat);
-    }
-    o.u_applied = p_.ndo_input == NdoInput::Commanded ? o.u_cmd : modelled_u(o.mixer.rotor_speed);
-
-    st_.u_att_applied = o.u_applied.template head<3>();
-    st_.v_sum += thrust_direction(trig) * o.u_applied(3);
+    if (!commanded) o.u_applied = modelled_u(o.mixer.rotor_speed);
+    st_.v_sum += thrust_direction(trig) * (commanded ? u4 : o.u_applied(3));
     ++st_.v_count;
+    // Last: nothing above depends on the IBS-SMC integrators it advances.
+    if (QC_UNLIKELY(p_.controller == ControllerKind::IbsSmc)) ibs_attitude_anti_windup();
     return o;
   }
 
@@ -187,16 +169,51 @@ template <class T> class Controller {
   const MixerCoeffs<T>& mixer_coeffs() const { return mixer_; }
 
  private:
+  // The baselines' attitude laws (out of line: the paper's law keeps inner_step's registers).
+  QC_NOINLINE void baseline_attitude_law(const State<T>& x, const Vec3<T>& drift) {
+    InnerOutput<T>& o = st_.inner;
+    switch (p_.controller) {
+      case ControllerKind::Nftsmc:
+        break;
+      case ControllerKind::IbsSmc:
+        o.law = attitude_ibs_smc(p_.ibs_attitude, st_.ibs_attitude, x.euler, x.euler_rate, o.ref, drift, zero3<T>());
+        break;
+      case ControllerKind::Smc:
+        o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, zero3<T>());
+        break;
+      case ControllerKind::SmcNdo:
+        o.law = attitude_smc(p_.smc_attitude, x.euler, x.euler_rate, o.ref, drift, o.d_hat);
+        break;
+    }
+  }
+
+  // IBS-SMC anti-windup: roll/pitch freeze on mixer roll/pitch saturation, yaw on yaw saturation.
+  QC_NOINLINE void ibs_attitude_anti_windup() {
+    const InnerOutput<T>& o = st_.inner;
+    const T lim = p_.ibs_attitude.output_limit;
+    const MixerSaturation& ms = o.mixer.saturation;
+    const bool sat[3] = {ms.roll_pitch || !(std::fabs(o.law.u(0)) < lim),
+                         ms.roll_pitch || !(std::fabs(o.law.u(1)) < lim),
+                         ms.yaw || ms.roll_pitch || !(std::fabs(o.law.u(2)) < lim)};
+    ibs_advance(st_.ibs_attitude, p_.ibs_attitude.gains, o.law.e, inner_dt_, sat);
+  }
+
   // First-order motor lag model: the U the rotors produce on average over the coming period.
   Vec4<T> modelled_u(const Vec4<T>& w_cmd) {
-    if (!st_.motor_model_started) {
+    if (QC_UNLIKELY(!st_.motor_model_started)) {
       st_.motor_model = w_cmd;
       st_.motor_model_started = true;
     }
-    const Vec4<T> w0 = st_.motor_model;
-    st_.motor_model = w0 + motor_alpha_ * (w_cmd - w0);
-    const Vec4<T> w_mid = T(0.5) * (w0 + st_.motor_model);
-    return rotor_squares_to_u(mixer_, Vec4<T>(w_mid.cwiseProduct(w_mid)));
+    // Per rotor (no copy of the model's record): w1 = w0 + alpha (w_cmd - w0), mid = (w0 + w1)/2.
+    Vec4<T> n;
+    for (int i = 0; i < 4; ++i) {
+      const T w0 = st_.motor_model(i);
+      const T w1 = w0 + motor_alpha_ * (w_cmd(i) - w0);
+      st_.motor_model(i) = w1;
+      const T w_mid = T(0.5) * (w0 + w1);
+      n(i) = w_mid * w_mid;
+    }
+    return rotor_squares_to_u(mixer_, n);
   }
 
   ModelCoefficients<T> model_;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/model.hpp"
 #include "qc/core/types.hpp"
@@ -55,16 +56,24 @@ template <class T> Vec4<T> rotor_squares_to_u(const MixerCoeffs<T>& c, const Vec
 }
 
 // Written into `out` (the controller's own record: no copy of the output per tick).
-template <class T> void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, MixerOutput<T>& QC_RESTRICT out) {
+template <class T>
+QC_ALWAYS_INLINE void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, MixerOutput<T>& QC_RESTRICT out) {
   out.saturation = MixerSaturation{};
-  Vec4<T> u;
-  for (int i = 0; i < 4; ++i) u(i) = std::isfinite(u_cmd(i)) ? u_cmd(i) : T(0);
+  // Non-finite commands as 0. A finite sum means every element is finite (NaN and Inf
+  // propagate): one check on the common path, the per-element one only when it fails.
+  T u0 = u_cmd(0), u1 = u_cmd(1), u2 = u_cmd(2), u3 = u_cmd(3);
+  if (QC_UNLIKELY(!std::isfinite((u0 + u1) + (u2 + u3)))) {
+    u0 = std::isfinite(u0) ? u0 : T(0);
+    u1 = std::isfinite(u1) ? u1 : T(0);
+    u2 = std::isfinite(u2) ? u2 : T(0);
+    u3 = std::isfinite(u3) ? u3 : T(0);
+  }
   const T span = c.n_max - c.n_min;
   // Exact inverse, split by axis.
-  const T r = u(0) * c.inv_2roll, pq = u(1) * c.inv_2pitch, y = u(2) * c.inv_4yaw;
+  const T r = u0 * c.inv_2roll, pq = u1 * c.inv_2pitch, y = u2 * c.inv_4yaw;
   Vec4<T> rp(-pq, -r, pq, r);
   const Vec4<T> yaw_dir(-1, 1, -1, 1);
-  T collective = u(3) * c.inv_4thrust;
+  T collective = u3 * c.inv_4thrust;
 
   // 1. roll/pitch. rp = (-pq, -r, pq, r) spans 2 max(|r|, |pq|) (exactly maxCoeff - minCoeff).
   const T ar = std::fabs(r), apq = std::fabs(pq);

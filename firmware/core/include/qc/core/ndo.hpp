@@ -11,6 +11,7 @@
 #pragma once
 #include <cmath>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
@@ -48,28 +49,8 @@ template <class T> NdoCoeffs<T> ndo_discretise(const NdoParams<T>& p, T period_s
   return c;
 }
 
-// Eq.(3) over the period just ended (U: the input actually applied during it), evaluated at
-// the new sample X2(k). The first call starts at d_hat = 0. d_hat is bounded per channel; the
-// bound acts on the state itself, so the estimate cannot wind up beyond it. Returns st.d_hat
-// (a reference: the caller copies it where it needs it, no by-value return through the stack).
-template <class T>
-const Vec3<T>& ndo_update(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, const Vec3<T>& x2, const Vec3<T>& f,
-                   const Vec3<T>& u_applied_last) {
-  if (st.started) {
-    const Vec3<T> x2dot = (x2 - st.x2_prev) * c.rate;
-    const Vec3<T> innovation = x2dot - T(0.5) * (st.f_prev + f) - u_applied_last;
-    st.d_hat = c.decay.cwiseProduct(st.d_hat) + c.gain_of_innovation.cwiseProduct(innovation);
-  } else {
-    st.d_hat = zero3<T>();
-    st.started = true;
-  }
-  // A finite sum means every element is finite (NaN and Inf propagate): one check on the
-  // common path, the per-element fallbacks only when it fails (same results either way).
-  if (sum_is_finite(st.d_hat)) {
-    for (int i = 0; i < 3; ++i) st.d_hat(i) = clamp(st.d_hat(i), -c.estimate_limit, c.estimate_limit);
-  } else {
-    for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_clamp(st.d_hat(i), c.estimate_limit);
-  }
+// X2(k) and f(k) kept for the next period, non-finite elements as 0.
+template <class T> void ndo_keep_sample(NdoState<T>& QC_RESTRICT st, const Vec3<T>& x2, const Vec3<T>& f) {
   st.x2_prev = x2;
   st.f_prev = f;
   if (!sum_is_finite(x2) || !sum_is_finite(f)) {
@@ -77,6 +58,54 @@ const Vec3<T>& ndo_update(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, co
       if (!std::isfinite(x2(i))) st.x2_prev(i) = T(0);
       if (!std::isfinite(f(i))) st.f_prev(i) = T(0);
     }
+  }
+}
+
+// The new estimate d where the bound may act (some |d_i| >= limit, or d non-finite): a finite
+// sum means every element is finite (NaN and Inf propagate), then each element is bounded and
+// X2, f are kept as is (a finite d means finite X2 and f: see ndo_update); else the per-element
+// fallbacks.
+template <class T>
+void ndo_bound(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, Vec3<T> d, const Vec3<T>& x2, const Vec3<T>& f) {
+  const T lim = c.estimate_limit;
+  if (sum_is_finite(d)) {
+    for (int i = 0; i < 3; ++i) d(i) = clamp(d(i), -lim, lim);
+    st.d_hat = d;
+    st.x2_prev = x2;
+    st.f_prev = f;
+  } else {
+    for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_clamp(d(i), lim);
+    ndo_keep_sample(st, x2, f);
+  }
+}
+
+// Eq.(3) over the period just ended (U: the input actually applied during it), evaluated at
+// the new sample X2(k). The first call starts at d_hat = 0. d_hat is bounded per channel; the
+// bound acts on the state itself, so the estimate cannot wind up beyond it. Returns st.d_hat
+// (a reference: the caller copies it where it needs it, no by-value return through the stack).
+template <class T>
+QC_ALWAYS_INLINE const Vec3<T>& ndo_update(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, const Vec3<T>& x2, const Vec3<T>& f,
+                   const Vec3<T>& u_applied_last) {
+  if (QC_UNLIKELY(!st.started)) {
+    for (int i = 0; i < 3; ++i) st.d_hat(i) = clamp(T(0), -c.estimate_limit, c.estimate_limit);  // 0 bounded
+    st.started = true;
+    ndo_keep_sample(st, x2, f);
+    return st.d_hat;
+  }
+  const Vec3<T> x2dot = (x2 - st.x2_prev) * c.rate;
+  const Vec3<T> innovation = x2dot - T(0.5) * (st.f_prev + f) - u_applied_last;
+  Vec3<T> d = c.decay.cwiseProduct(st.d_hat) + c.gain_of_innovation.cwiseProduct(innovation);
+  // Common path: every |d_i| < limit, so the bound does not act and d is finite (a NaN fails
+  // the compare); else ndo_bound (the same results as bounding on every path).
+  // A finite d also means finite x2 and f (a sum, difference or product with a non-finite
+  // operand is never finite; x2_prev, f_prev and d_hat(k-1) are finite): they are kept as is.
+  const T lim = c.estimate_limit;
+  if (QC_UNLIKELY(!(std::fabs(d(0)) < lim && std::fabs(d(1)) < lim && std::fabs(d(2)) < lim))) {
+    ndo_bound(c, st, d, x2, f);
+  } else {
+    st.d_hat = d;
+    st.x2_prev = x2;
+    st.f_prev = f;
   }
   return st.d_hat;
 }
