@@ -12,9 +12,12 @@
 // Branch layout hint only (the value is unchanged): the unlikely side leaves the fall-through path.
 #define QC_UNLIKELY(x) __builtin_expect(!!(x), 0)
 #define QC_LIKELY(x) __builtin_expect(!!(x), 1)  // the likely side stays on the fall-through path
+// Keeps a rarely taken path out of its caller (its register needs do not cost the common path).
+#define QC_NOINLINE __attribute__((noinline))
 #else
 #define QC_ALWAYS_INLINE inline
 #define QC_RESTRICT
 #define QC_UNLIKELY(x) (x)
 #define QC_LIKELY(x) (x)
+#define QC_NOINLINE
 #endif
