@@ -144,11 +144,11 @@ TEST(Sil, RejectsUnusablePoseRates) {
 // the inner rate): between poses the task flies on the IMU attitude filter and dead-reckoned
 // position. Limits: the measured worst axis of this commit's runs
 // (`sim_host --scenario 2 --params flight --pose-rate 100`: 9.4 mm; `--params paper --rate-inner
-// 16000 --rate-outer 1000 --pose-rate 100`: 10.0 mm) times 1.5, and the run must differ from
+// 16000 --rate-outer 1000 --pose-rate 100`: 8.0 mm) times 1.5, and the run must differ from
 // the one with a pose every tick (the feed is really decimated), without any failsafe.
 TEST(Sil, SlowPoseFeedStillTracks) {
   struct Case { const char* params; double inner, outer, limit; } cases[] = {
-      {"flight", 0, 0, 1.5 * 0.0094}, {"paper", 16000, 1000, 1.5 * 0.0100}};
+      {"flight", 0, 0, 1.5 * 0.0094}, {"paper", 16000, 1000, 1.5 * 0.0080}};
   for (const Case& k : cases) {
     SilConfig c = config(2, k.params);
     c.rate_inner_hz = k.inner;

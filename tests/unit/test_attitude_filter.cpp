@@ -45,6 +45,37 @@ TEST(AttitudeFilter, GyroOnlyWhenTheAccelerometerIsNotNearOneG) {
   EXPECT_NEAR(e(2), 3.15 - 2 * 3.141592653589793, 1e-9) << "yaw wrapped";
 }
 
+TEST(AttitudeFilter, CorrectionEveryNthPeriodIsTheSameFilter) {
+  // The accelerometer correction every 16th period with 16x the gain (the task at 16 kHz) and
+  // every period (N = 1): the same first-order convergence, within 1 % of the initial error.
+  const double dt = 1.0 / 16000;
+  const qc::AttitudeFilterCoeffs<double> every = qc::attitude_filter_coeffs(kP, dt),
+                                         decimated = qc::attitude_filter_coeffs(kP, dt, 16);
+  EXPECT_EQ(decimated.k, 16 * every.k);
+  const V f = specific_force_at_rest(0.2, -0.1);
+  V a = V::Zero(), b = V::Zero();
+  for (int k = 0; k < 16000; ++k) {  // 1 s = 2 time constants
+    a = qc::attitude_filter_step(every, a, kZero, f);
+    b = qc::attitude_filter_step(decimated, b, kZero, f, k % 16 == 8);
+  }
+  EXPECT_NEAR(a(0), 0.2 * (1 - std::exp(-2.0)), 1e-3);
+  EXPECT_NEAR(b(0), a(0), 0.01 * 0.2);
+  EXPECT_NEAR(b(1), a(1), 0.01 * 0.1);
+}
+
+TEST(AttitudeFilter, WithoutTheCorrectionOnlyTheGyroActs) {
+  const qc::AttitudeFilterCoeffs<double> c = qc::attitude_filter_coeffs(kP, 1e-3, 4);
+  const V e(0.1, -0.2, 3.14), rate(0.5, -0.2, 0.5);
+  const V tilted = specific_force_at_rest(0.4, 0.3);  // near 1 g: used when correcting
+  const V pred = qc::attitude_filter_step(c, e, rate, tilted, false);
+  EXPECT_EQ(pred(0), 0.1 + 0.5 * 1e-3);
+  EXPECT_EQ(pred(1), -0.2 + -0.2 * 1e-3);
+  EXPECT_EQ(pred(2), qc::wrap_pi(3.14 + 0.5 * 1e-3));
+  const V corr = qc::attitude_filter_step(c, e, rate, tilted, true);
+  EXPECT_NEAR(corr(0), pred(0) + c.k * (0.4 - pred(0)), 1e-12);  // k = 4 * tilt_gain * dt
+  EXPECT_NEAR(c.k, 4 * 2.0 * 1e-3, 1e-15);
+}
+
 TEST(AttitudeFilter, BadAccelerometerDataIsIgnored) {
   const qc::AttitudeFilterParams<float> p;
   using F = qc::Vec3<float>;

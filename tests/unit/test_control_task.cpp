@@ -340,6 +340,40 @@ TEST(ControlTask, TiltTrigIsReusedOnlyWhileTheAnglesAreTheEstimates) {
   EXPECT_GT(accepted, 10);
 }
 
+TEST(ControlTask, AccelerometerCorrectionAtTheOuterRateHalfwayBetweenOuterTicks) {
+  // One pose, then none: the IMU filter flies. With zero gyro rates the angles move only when
+  // the accelerometer (tilted) corrects them, which must be on the ticks halfway between the
+  // outer-loop ticks (ticks % outer_divider == outer_divider / 2) and only there.
+  class StillHal final : public NullHal {
+   public:
+    int k = 0;
+    void read_imu(qc::hal::ImuSample& s) override {
+      s.fresh = true;
+      s.accel[0] = 0.0f;
+      s.accel[1] = 9.81f * std::sin(0.3f);  // roll 0.3 rad at rest
+      s.accel[2] = 9.81f * std::cos(0.3f);
+    }
+    void read_pose(qc::hal::PoseSample& s) override { s.fresh = k++ == 0; }
+  };
+  for (std::uint32_t div : {1u, 4u, 16u}) {
+    StillHal hal;
+    qc::app::TaskConfig cfg;
+    cfg.outer_divider = div;
+    qc::app::ControlTask<float> task(hal, qc::flight_params<float>(), cfg);
+    task.arm();
+    int moved = 0;
+    for (std::uint32_t t = 0; t < 64; ++t) {
+      const float before = task.estimate().euler(0);
+      task.tick();
+      const bool correction_tick = t > 0 && t % div == div / 2;  // tick 0 takes the pose
+      EXPECT_EQ(task.estimate().euler(0) != before, correction_tick) << "divider " << div << " tick " << t;
+      moved += correction_tick;
+    }
+    EXPECT_GE(moved, int(63 / div)) << div;  // one correction per outer period
+    EXPECT_GT(task.estimate().euler(0), 0.0f);  // pulled towards the accelerometer's roll
+  }
+}
+
 TEST(ControlTask, HoldTimesKeepTheirMillisecondsAtAnyRate) {
   using qc::app::ticks_at_rate;
   EXPECT_EQ(ticks_at_rate(50, 1000.0f), 50u);      // the defaults are ticks at 1 kHz

@@ -18,7 +18,7 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
       dt_(T(1) / T(cfg.inner_rate_hz)),
       period_s_(1.0 / double(cfg.inner_rate_hz)),
       phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))),
-      att_filter_(attitude_filter_coeffs(AttitudeFilterParams<T>{}, dt_)),
+      att_filter_(attitude_filter_coeffs(AttitudeFilterParams<T>{}, dt_, cfg.outer_divider)),
       ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {}
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
@@ -76,7 +76,10 @@ template <class T> void ControlTask<T>::update_estimate() {
   if (pose_ok) set_tilt(trig_, x_.euler);
   x_.euler_rate = body_to_euler_rates(trig_, gyro_, est_.cos_theta_min);
   if (!pose_ok && have_pose_) {  // between (or across missing) pose samples: IMU-only attitude
-    x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_);
+    // The accelerometer correction at the outer-loop rate, halfway between outer-loop ticks
+    // (the longest), with outer_divider times the gain (attitude_filter.hpp).
+    const bool correct = outer_phase_ == cfg_.outer_divider / 2;
+    x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, correct);
     x_.pos += x_.vel * dt_;
     set_tilt(trig_, x_.euler);  // the angles moved
   }
@@ -87,8 +90,9 @@ template <class T> void ControlTask<T>::update_estimate() {
 // Loss of control: tilt or Euler rate beyond the limits for loc_ticks consecutive ticks.
 template <class T> QC_ALWAYS_INLINE bool ControlTask<T>::loss_of_control() {  // inlined into tick()
   // | not ||: the three tests are evaluated anyway on the common (in-limits) tick, without branches.
-  const bool beyond = (std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad)) | (std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad)) |
-                      !(x_.euler_rate.cwiseAbs().maxCoeff() <= T(cfg_.loc_rate_rad_s));
+  const int tilt0 = std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad), tilt1 = std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad);
+  const int rate = !(x_.euler_rate.cwiseAbs().maxCoeff() <= T(cfg_.loc_rate_rad_s));
+  const bool beyond = (tilt0 | tilt1 | rate) != 0;
   loc_count_ = beyond ? loc_count_ + 1 : 0;
   return loc_count_ >= cfg_.loc_ticks;
 }

@@ -2,7 +2,10 @@
 // Euler rates, roll and pitch pulled towards the tilt the accelerometer sees when its specific
 // force is close to 1 g (not accelerating). Yaw is gyro-only (no magnetometer).
 // The control task uses it whenever the pose feed's attitude is missing (between pose samples
-// and during a pose-loss descent).
+// and during a pose-loss descent). The gyro prediction runs every tick; the accelerometer
+// correction may run every N-th tick only, with N times the gain (the same first-order filter:
+// its 0.5 s time constant is 125-2000x the correction period at the images' rates), which the
+// task does at its outer-loop rate (the correction's atan2 pair is most of the filter's cost).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -47,7 +50,7 @@ template <class T> bool near_1g_by_norm(T gravity, T tol_g, T norm2) {
 // non-finite gravity), by_norm2 is false, the interval is empty, and the tick runs the sqrt test.
 template <class T> struct AttitudeFilterCoeffs {
   T dt = T(0);
-  T k = T(0);  // clamp(tilt_gain dt, 0, 1)
+  T k = T(0);  // clamp(tilt_gain dt N, 0, 1): the correction's gain, applied every N-th period
   T gravity = T(0), tol_g = T(0);  // accel_tolerance * gravity
   T norm2_lo = T(1), norm2_hi = T(0);
   bool by_norm2 = false;
@@ -76,12 +79,14 @@ template <class T> T accepted_end(T gravity, T tol_g, FloatBits<T> no, FloatBits
 }
 }  // namespace detail
 
-// From the parameters and the period (the accepted interval of |f|^2 searched from g^2, or 0
-// when gravity is negative).
-template <class T> AttitudeFilterCoeffs<T> attitude_filter_coeffs(const AttitudeFilterParams<T>& p, T dt) {
+// From the parameters, the period and the correction's divider N >= 1 (the accelerometer
+// correction every N-th period; the accepted interval of |f|^2 searched from g^2, or 0 when
+// gravity is negative).
+template <class T>
+AttitudeFilterCoeffs<T> attitude_filter_coeffs(const AttitudeFilterParams<T>& p, T dt, std::uint32_t correction_divider = 1) {
   AttitudeFilterCoeffs<T> c;
   c.dt = dt;
-  c.k = clamp(p.tilt_gain * dt, T(0), T(1));
+  c.k = clamp(p.tilt_gain * dt * T(correction_divider > 0 ? correction_divider : 1u), T(0), T(1));
   c.gravity = p.gravity;
   c.tol_g = p.accel_tolerance * p.gravity;
   for (const T inside : {p.gravity * p.gravity, T(0)}) {
@@ -97,18 +102,19 @@ template <class T> AttitudeFilterCoeffs<T> attitude_filter_coeffs(const Attitude
   return c;
 }
 
-// One period c.dt. Returns the new angles; non-finite or implausible accelerometer data is
-// ignored. In scalars (registers) and always inlined into its caller.
+// One period c.dt, with the accelerometer correction if `correct` (the caller's every N-th
+// period). Returns the new angles; non-finite or implausible accelerometer data is ignored.
+// In scalars (registers) and always inlined into its caller.
 template <class T>
 QC_ALWAYS_INLINE Vec3<T> attitude_filter_step(const AttitudeFilterCoeffs<T>& c, const Vec3<T>& euler,
-                                              const Vec3<T>& euler_rate, const Vec3<T>& accel) {
+                                              const Vec3<T>& euler_rate, const Vec3<T>& accel, bool correct = true) {
   T e0 = euler(0) + euler_rate(0) * c.dt, e1 = euler(1) + euler_rate(1) * c.dt;
   T e2 = euler(2) + euler_rate(2) * c.dt;
   if (QC_UNLIKELY(!(std::fabs(e2) < kPi<T>))) e2 = wrap_pi(e2);  // wrap_pi returns any a in (-pi, pi) as is
-  const T n2 = accel.squaredNorm();  // norm() is sqrt(squaredNorm())
-  bool near_1g = n2 >= c.norm2_lo && n2 <= c.norm2_hi;
-  if (QC_UNLIKELY(!near_1g)) near_1g = !c.by_norm2 && near_1g_by_norm(c.gravity, c.tol_g, n2);
-  if (QC_LIKELY(near_1g)) {
+  const T n2 = correct ? accel.squaredNorm() : T(0);  // norm() is sqrt(squaredNorm())
+  bool near_1g = correct && n2 >= c.norm2_lo && n2 <= c.norm2_hi;
+  if (QC_UNLIKELY(correct && !near_1g)) near_1g = !c.by_norm2 && near_1g_by_norm(c.gravity, c.tol_g, n2);
+  if (near_1g) {
     const Vec3<T> tilt = tilt_from_accel(accel);
     T d0 = tilt(0) - e0;
     if (QC_UNLIKELY(!(std::fabs(d0) < kPi<T>))) d0 = wrap_pi(d0);
