@@ -436,3 +436,17 @@ TEST(Failsafe, NextModeIsTheTransitionTable) {
         EXPECT_EQ(a.ticks_in_mode, b.ticks_in_mode);
       }
 }
+
+TEST(ControlTask, PhasesFollowTheTickCountThroughItsWrap) {
+  // next_phase keeps phase == ticks % divider, and restarts with the count when the 32-bit
+  // tick count wraps to 0 (2^32 is no multiple of 3, 10 or 160).
+  for (std::uint32_t div : {1u, 3u, 4u, 10u, 16u, 160u}) {
+    for (std::uint32_t start : {0u, 0xFFFFFFFFu - 400u}) {
+      std::uint32_t ticks = start, phase = start % div;
+      for (int k = 0; k < 800; ++k) {
+        phase = qc::app::next_phase(phase, div, ++ticks);
+        ASSERT_EQ(phase, ticks % div) << "divider " << div << " ticks " << ticks;
+      }
+    }
+  }
+}

@@ -157,10 +157,8 @@ template <class T> void ControlTask<T>::tick() {
   if (cfg_.cycle_budget != 0 && cycles > cfg_.cycle_budget) ++stats_.overruns;
   if (telemetry_tick) publish(in, cycles);
   ++stats_.ticks;
-  // The phases follow stats_.ticks % divider without a division per tick (UDIV: up to 12 cycles).
-  if (++outer_phase_ == cfg_.outer_divider) outer_phase_ = 0;
-  if (++telemetry_phase_ == n) telemetry_phase_ = 0;
-  if (stats_.ticks == 0) outer_phase_ = telemetry_phase_ = 0;  // the count wrapped (2^32 is no multiple of N)
+  outer_phase_ = next_phase(outer_phase_, cfg_.outer_divider, stats_.ticks);
+  telemetry_phase_ = next_phase(telemetry_phase_, n, stats_.ticks);
 }
 
 template <class T> void ControlTask<T>::publish(const InnerOutput<T>& in, std::uint32_t cycles) {

@@ -44,6 +44,13 @@ inline void scale_hold_times(TaskConfig& c) {
   c.failsafe.descend_max_ticks = ticks_at_rate(c.failsafe.descend_max_ticks, c.inner_rate_hz);
 }
 
+// A phase that follows ticks % divider without a division per tick (UDIV: up to 12 cycles):
+// its value for the next tick, given the tick count after this one (0: the 32-bit count
+// wrapped, and 2^32 is no multiple of the divider, so the phase restarts with the count).
+inline std::uint32_t next_phase(std::uint32_t phase, std::uint32_t divider, std::uint32_t ticks_after) {
+  return (++phase == divider || ticks_after == 0) ? 0u : phase;
+}
+
 struct TaskStats {
   std::uint32_t ticks = 0;
   std::uint32_t imu_faults = 0;   // non-finite or implausible IMU samples rejected
