@@ -8,6 +8,7 @@
 
 #include "qc/core/fast_math.hpp"
 #include "qc/core/math.hpp"
+#include "qc/core/model.hpp"
 
 namespace f = qc::fast;
 
@@ -126,6 +127,72 @@ TEST(FastMath, SinCos) {
     EXPECT_EQ(s, 0.0f);
     EXPECT_EQ(c, 1.0f);
   }
+}
+
+namespace {
+// fast_sincos as it was before its stages and fast_sincos3 (8469b97), the reference for both.
+void sincos_reference(float a, float& s, float& c) {
+  a = std::fabs(a) <= 1e4f ? a : 0.0f;
+  constexpr float kMagic = 393216.0f;
+  const float t = a * 0.636619772f + kMagic;
+  const float q = t - kMagic;
+  const float r = ((a - q * 1.5625f) - q * 0.00830078125f) - q * -0x1.2aeef4p-18f;
+  std::uint32_t u;
+  std::memcpy(&u, &t, sizeof u);
+  const std::uint32_t n = u & 127u;
+  const float sn = qc::fast::detail::kSinTable.e[n], cn = qc::fast::detail::kSinTable.e[n + 32];
+  const float r2 = r * r;
+  const float one_minus_cos_r = 0.5f * r2;
+  const float sin_r = r - r * (r2 * 0.166666667f);
+  s = sn + (cn * sin_r - sn * one_minus_cos_r);
+  c = cn - (sn * sin_r + cn * one_minus_cos_r);
+}
+}  // namespace
+
+// fast_sincos and fast_sincos3 (the Euler angles' three at once, its clamp a mask on the bits)
+// give the reference's bits for every input: a stride over all 2^32 patterns (NaN, Inf,
+// denormals, huge), every float near the clamp's edge 1e4, and a dense sweep of the domain.
+TEST(FastMath, SinCos3IsThreeSinCosBitForBit) {
+  auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  int bad = 0;
+  auto check = [&](float a0, float a1, float a2) {
+    float s[3], c[3], rs[3], rc[3];
+    f::fast_sincos3(a0, a1, a2, s[0], c[0], s[1], c[1], s[2], c[2]);
+    const float a[3] = {a0, a1, a2};
+    for (int k = 0; k < 3; ++k) {
+      sincos_reference(a[k], rs[k], rc[k]);
+      float s1, c1;
+      f::fast_sincos(a[k], s1, c1);
+      const bool ok = same(s[k], rs[k]) && same(c[k], rc[k]) && same(s1, rs[k]) && same(c1, rc[k]);
+      if (!ok && ++bad <= 10) ADD_FAILURE() << a[k] << " lane " << k;
+    }
+  };
+  auto from = [](std::uint32_t u) { float x; std::memcpy(&x, &u, sizeof x); return x; };
+  for (std::uint64_t u = 0; u < (1ull << 32); u += 4093) {
+    const float x = from(std::uint32_t(u));
+    check(x, from(std::uint32_t(u) ^ 0x80000000u), from(std::uint32_t(u * 7u + 1u)));
+  }
+  for (std::uint32_t d = 0; d < 4096; ++d) {  // around +-1e4f = 0x461C4000
+    const float x = from(0x461C4000u - 2048u + d);
+    check(x, -x, from(0x7F800000u + d));  // with NaNs (and +Inf) in the third lane
+  }
+  for (int i = 0; i < 200000; ++i) {
+    const float x = float(-1.1e4 + 2.2e4 * i / 200000.0);
+    check(x, float(-3.2 + 6.4 * i / 200000.0), -x);
+  }
+  EXPECT_EQ(bad, 0);
+  // m::sincos3 and set_trig: the same values as three m::sincos and euler_trig (both scalars).
+  const qc::Vec3<float> e(0.3f, -1.2f, 2.9f);
+  qc::EulerTrig<float> t;
+  qc::set_trig(t, e);
+  const qc::EulerTrig<float> r = qc::euler_trig(e);
+  EXPECT_TRUE(same(t.sf, r.sf) && same(t.cf, r.cf) && same(t.st, r.st) && same(t.ct, r.ct) && same(t.sp, r.sp) &&
+              same(t.cp, r.cp));
+  qc::EulerTrig<double> td;
+  qc::set_trig(td, qc::Vec3<double>(0.3, -1.2, 2.9));
+  const qc::EulerTrig<double> rd = qc::euler_trig(qc::Vec3<double>(0.3, -1.2, 2.9));
+  EXPECT_TRUE(td.sf == rd.sf && td.cf == rd.cf && td.st == rd.st && td.ct == rd.ct && td.sp == rd.sp && td.cp == rd.cp);
+  EXPECT_NEAR(td.sp, std::sin(2.9), 1e-15);
 }
 
 TEST(FastMath, Exp2InRangeOverItsWholeDomain) {

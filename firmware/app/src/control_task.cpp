@@ -73,7 +73,8 @@ template <class T> void ControlTask<T>::update_estimate() {
   }
   // trig_ still holds the previous tick's sin/cos of x_.euler (set below and nowhere else), so
   // only a fresh pose, which replaced the angles, needs them again before the kinematics.
-  if (pose_ok) set_tilt(trig_, x_.euler);
+  // The kinematics need phi and theta only, so psi's sincos joins theirs (one set_trig).
+  if (pose_ok) set_trig(trig_, x_.euler);
   x_.euler_rate = body_to_euler_rates(trig_, gyro_, est_.cos_theta_min);
   if (!pose_ok && have_pose_) {  // between (or across missing) pose samples: IMU-only attitude
     // The accelerometer correction at the outer-loop rate, halfway between outer-loop ticks
@@ -81,9 +82,11 @@ template <class T> void ControlTask<T>::update_estimate() {
     const bool correct = outer_phase_ == cfg_.outer_divider / 2;
     x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, correct);
     x_.pos += x_.vel * dt_;
-    set_tilt(trig_, x_.euler);  // the angles moved
+    set_trig(trig_, x_.euler);  // the angles moved
+  } else if (!pose_ok) {  // no pose yet
+    m::sincos(x_.euler(2), trig_.sp, trig_.cp);
   }
-  m::sincos(x_.euler(2), trig_.sp, trig_.cp);  // trig_ = euler_trig(x_.euler) from here on
+  // trig_ = euler_trig(x_.euler) from here on
   if (imu_age_ > 0 || pose_age_ > 0) ++stats_.stale_ticks;
 }
 

@@ -10,6 +10,7 @@
 //   fast_atan2(y, x)      any finite y, x      abs error <= 4e-7 rad
 //   fast_asin(x)          x in [-1, 1] (clamped)  abs error <= 1e-6 rad
 //   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 1e-7 (0 beyond: NaN, Inf, huge)
+//   fast_sincos3          three fast_sincos, bit for bit, branch-free
 // log2 and exp2 reduce by 64-entry tables (log2: the top six mantissa bits; exp2: n mod 64)
 // and then need only a degree-3 / degree-2 series, sincos by a table of sin(i pi/64) and then
 // degree 3 / 2; rounding to an integer is the magic-number addition (x + 1.5 * 2^23), whose low
@@ -207,20 +208,52 @@ inline float fast_asin(float x) {
 // come from the table (index n mod 128: no quadrant logic), then sin r = r - r^3/6 (error
 // < 1e-10), 1 - cos r = r^2/2 (error < 2e-8), and the angle-sum formulae are written as the
 // table value plus a small correction. Measured over every float |a| <= 1e4: 7.6e-8.
-QC_ALWAYS_INLINE void fast_sincos(float a, float& s, float& c) {
-  a = std::fabs(a) <= 1e4f ? a : 0.0f;  // NaN/Inf/huge: defined, bounded
+namespace detail {
+// fast_sincos (above) in stages, so fast_sincos3 runs three with the same operations in one block.
+struct SincosReduced {
+  float r;          // a - q pi/2
+  std::uint32_t n;  // the table index, n mod 128
+};
+// |a| <= 1e4 ? a : 0 (NaN/Inf/huge: 0) as a mask on the bits (|a|'s bits order as |a|, NaN's
+// above all): no branch for the compiler to split the kernel at.
+QC_ALWAYS_INLINE float sincos_clamp(float a) {
+  const std::uint32_t u = bits(a);
+  const std::int32_t d = std::int32_t(0x461C4000u - (u & 0x7FFFFFFFu));  // 1e4f: < 0 iff out
+  return from_bits(u & ~std::uint32_t(d >> 31));
+}
+QC_ALWAYS_INLINE SincosReduced sincos_reduce(float a) {
   constexpr float kMagic = 393216.0f;    // 1.5 * 2^18: rounds to a multiple of 2^-5
   const float t = a * 0.636619772f + kMagic;  // 2/pi
   const float q = t - kMagic;
   // pi/2 = 25/16 + 17/2048 + (-4.45445e-6, the float nearest the rest)
   const float r = ((a - q * 1.5625f) - q * 0.00830078125f) - q * -0x1.2aeef4p-18f;
-  const std::uint32_t n = detail::bits(t) & 127u;
-  const float sn = detail::kSinTable.e[n], cn = detail::kSinTable.e[n + 32];
+  return {r, bits(t) & 127u};
+}
+QC_ALWAYS_INLINE void sincos_finish(SincosReduced x, float& s, float& c) {
+  const float r = x.r, sn = kSinTable.e[x.n], cn = kSinTable.e[x.n + 32];
   const float r2 = r * r;
   const float one_minus_cos_r = 0.5f * r2;
   const float sin_r = r - r * (r2 * 0.166666667f);  // 1/6
   s = sn + (cn * sin_r - sn * one_minus_cos_r);
   c = cn - (sn * sin_r + cn * one_minus_cos_r);
+}
+}  // namespace detail
+
+QC_ALWAYS_INLINE void fast_sincos(float a, float& s, float& c) {
+  a = std::fabs(a) <= 1e4f ? a : 0.0f;  // sincos_clamp's value; GCC branches past the kernel when out
+  detail::sincos_finish(detail::sincos_reduce(a), s, c);
+}
+
+// Three fast_sincos at once, bit for bit (the Euler angles, every tick): one block, so the
+// constants load once for all three.
+QC_ALWAYS_INLINE void fast_sincos3(float a0, float a1, float a2, float& s0, float& c0, float& s1, float& c1,
+                                   float& s2, float& c2) {
+  const float b0 = detail::sincos_clamp(a0), b1 = detail::sincos_clamp(a1), b2 = detail::sincos_clamp(a2);
+  const detail::SincosReduced x0 = detail::sincos_reduce(b0), x1 = detail::sincos_reduce(b1),
+                              x2 = detail::sincos_reduce(b2);
+  detail::sincos_finish(x0, s0, c0);
+  detail::sincos_finish(x1, s1, c1);
+  detail::sincos_finish(x2, s2, c2);
 }
 
 }  // namespace qc::fast

@@ -34,6 +34,11 @@ template <class T> inline void sincos(T a, T& s, T& c) {
   s = std::sin(a);
   c = std::cos(a);
 }
+template <class T> inline void sincos3(T a0, T a1, T a2, T& s0, T& c0, T& s1, T& c1, T& s2, T& c2) {  // three at once
+  sincos(a0, s0, c0);
+  sincos(a1, s1, c1);
+  sincos(a2, s2, c2);
+}
 #if QC_FAST_MATH
 inline float log2(float x) { return fast::fast_log2(x); }
 inline float exp2(float y) { return fast::fast_exp2(y); }
@@ -44,6 +49,9 @@ inline void atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1
   fast::fast_atan2_2(y0, x0, y1, x1, a0, a1);
 }
 inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
+QC_ALWAYS_INLINE void sincos3(float a0, float a1, float a2, float& s0, float& c0, float& s1, float& c1, float& s2, float& c2) {
+  fast::fast_sincos3(a0, a1, a2, s0, c0, s1, c1, s2, c2);
+}
 #endif
 }  // namespace m
 

@@ -64,6 +64,12 @@ template <class T> void set_tilt(EulerTrig<T>& t, const Vec3<T>& euler) {  // ph
   m::sincos(euler(1), t.st, t.ct);
 }
 
+template <class T> QC_ALWAYS_INLINE void set_trig(EulerTrig<T>& t, const Vec3<T>& euler) {  // all three, at once
+  m::sincos3(euler(0), euler(1), euler(2), t.sf, t.cf, t.st, t.ct, t.sp, t.cp);
+}
+
+// set_trig's values; separate sincos keep its non-finite (worst) case short: each branches past
+// its kernel when out of range.
 template <class T> EulerTrig<T> euler_trig(const Vec3<T>& euler) {
   EulerTrig<T> t;
   set_tilt(t, euler);
