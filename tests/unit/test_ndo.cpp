@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "qc/core/ndo.hpp"
 
@@ -223,4 +225,31 @@ TEST(Ndo, BoundClampsFiniteEstimateAndFallsBackOnNonFinite) {
   EXPECT_EQ(st.d_hat, Vec3<float>(0.0f, -2.0f, 0.0f));
   EXPECT_EQ(st.x2_prev, Vec3<float>(0, 2, 3));
   EXPECT_EQ(st.f_prev, Vec3<float>(4, 0, 6));
+}
+
+// finite_or_zero (finite.hpp): the float bit test gives std::isfinite's answer on every
+// exponent boundary, both signs, NaN payloads; the finite values come back bit for bit.
+TEST(Ndo, FiniteOrZeroByTheBitsIsIsfinite) {
+  const float specials[] = {0.0f, -0.0f, 1e-45f, -1e-45f, 1.17549435e-38f, 1.0f, -2.5f,
+                            3.40282347e+38f, -3.40282347e+38f, INFINITY, -INFINITY,
+                            std::nanf(""), -std::nanf(""), std::nanf("1")};
+  for (float x : specials) {
+    const float want = std::isfinite(x) ? x : 0.0f;
+    const float got = qc::finite_or_zero(x);
+    EXPECT_EQ(std::memcmp(&want, &got, sizeof got), 0) << x;
+    EXPECT_EQ(qc::finite_bits(x), bool(std::isfinite(x))) << x;
+  }
+  // Every exponent, both signs, two mantissas (0 and all ones).
+  for (std::uint32_t e = 0; e < 256; ++e)
+    for (std::uint32_t s = 0; s < 2; ++s)
+      for (std::uint32_t mant : {0u, 0x7fffffu}) {
+        const std::uint32_t b = s << 31 | e << 23 | mant;
+        float x;
+        std::memcpy(&x, &b, sizeof x);
+        ASSERT_EQ(qc::finite_bits(x), bool(std::isfinite(x))) << std::hex << b;
+        const float got = qc::finite_or_zero(x), want = std::isfinite(x) ? x : 0.0f;
+        ASSERT_EQ(std::memcmp(&want, &got, sizeof got), 0) << std::hex << b;
+      }
+  EXPECT_EQ(qc::finite_or_zero(std::numeric_limits<double>::infinity()), 0.0);  // the generic (double) form
+  EXPECT_EQ(qc::finite_or_zero(-2.0), -2.0);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -79,4 +80,49 @@ TEST(Properties, ExtremeFiniteStates) {
   h.check(x, qc::trajectory_at(qc::flight_params<float>().trajectory, 1.0));
   x.euler_rate = qc::Vec3<float>::Constant(std::numeric_limits<float>::denorm_min());
   h.check(x, qc::trajectory_at(qc::flight_params<float>().trajectory, 1.0));
+}
+
+// outer_step with the caller's euler_trig (as ControlTask::tick passes it) is outer_step on its
+// own, bit for bit: Eq.(39)'s sin/cos of psi, and the no-inner-step path's thrust direction
+// (two outer steps in a row), over random states, both parameter sets, with and without
+// the NaN/Inf fallbacks.
+namespace {
+template <class T> void outer_step_trig_form(const qc::Params<T>& p, unsigned seed) {
+  qc::Controller<T> a(p, p.inner_rate_hz, p.outer_rate_hz), b(p, p.inner_rate_hz, p.outer_rate_hz);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ang(-1.5, 1.5), yaw(-10, 10), rate(-30, 30), pos(-20, 20);
+  auto same = [](T u, T v) { return std::memcmp(&u, &v, sizeof u) == 0; };
+  for (int k = 0; k < 2000; ++k) {
+    qc::State<T> x;
+    x.euler = qc::Vec3<T>(T(ang(rng)), T(ang(rng)), T(yaw(rng)));
+    for (int i = 0; i < 3; ++i) {
+      x.euler_rate(i) = T(rate(rng));
+      x.vel(i) = T(rate(rng));
+      x.pos(i) = T(pos(rng));
+    }
+    if (k % 13 == 0) x.vel(k % 3) = std::numeric_limits<T>::infinity();
+    if (k % 17 == 0) x.euler(2) = std::numeric_limits<T>::quiet_NaN();
+    const qc::Reference<T> r = qc::trajectory_at(p.trajectory, 0.01 * k);
+    const qc::EulerTrig<T> t = qc::euler_trig(x.euler);
+    a.outer_step(x, r);
+    b.outer_step(x, r, t);
+    if (k % 4 != 0) {  // else two outer steps in a row next time (v_count = 0)
+      a.inner_step(x, r, t);
+      b.inner_step(x, r, t);
+    }
+    const auto &oa = a.state().outer, &ob = b.state().outer;
+    ASSERT_TRUE(same(oa.thrust.u4, ob.thrust.u4) && same(oa.thrust.phi_d, ob.thrust.phi_d) &&
+                same(oa.thrust.theta_d, ob.thrust.theta_d))
+        << k;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(same(oa.d_hat(i), ob.d_hat(i)) && same(oa.law.u(i), ob.law.u(i))) << k;
+      ASSERT_TRUE(same(a.state().inner.u_cmd(i), b.state().inner.u_cmd(i))) << k;
+    }
+  }
+}
+}  // namespace
+TEST(Properties, OuterStepWithTheCallersTrigIsTheSame) {
+  outer_step_trig_form(qc::flight_params<float>(), 11);
+  outer_step_trig_form(qc::paper_params<float>(), 12);
+  outer_step_trig_form(qc::flight_params<double>(), 13);
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "qc/core/model.hpp"
@@ -53,4 +54,25 @@ TEST(ThrustExtraction, NonFiniteInputIsSafe) {
   const qc::ThrustExtractionParams<float> p;
   const auto cmd = qc::thrust_vector_to_attitude(p, Vec3<float>(NAN, INFINITY, NAN), NAN);
   EXPECT_TRUE(std::isfinite(cmd.u4) && std::isfinite(cmd.phi_d) && std::isfinite(cmd.theta_d));
+}
+
+// The sin/cos form (the caller's euler_trig) gives the psi form's outputs bit for bit.
+TEST(ThrustExtraction, SinCosFormIsThePsiForm) {
+  const auto c = qc::thrust_extraction_coeffs(qc::ThrustExtractionParams<float>{});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-30, 30), psi(-12, 12);
+  for (int k = 0; k < 500; ++k) {
+    const Vec3<float> v(u(rng), u(rng), k % 9 == 0 ? -1.0f : u(rng));
+    const float p = k % 11 == 0 ? 0.0f : psi(rng);
+    qc::ThrustCommand<float> a, b;
+    qc::thrust_vector_to_attitude(c, v, p, a);
+    const qc::EulerTrig<float> t = qc::euler_trig(Vec3<float>(0.1f, -0.2f, p));
+    qc::thrust_vector_to_attitude(c, v, t.sp, t.cp, b);
+    ASSERT_EQ(std::memcmp(&a.u4, &b.u4, sizeof(float)), 0) << k;
+    ASSERT_EQ(std::memcmp(&a.phi_d, &b.phi_d, sizeof(float)), 0) << k;
+    ASSERT_EQ(std::memcmp(&a.theta_d, &b.theta_d, sizeof(float)), 0) << k;
+    ASSERT_EQ(a.u_used, b.u_used) << k;
+    ASSERT_EQ(a.uz_floored, b.uz_floored);
+    ASSERT_EQ(a.tilt_limited, b.tilt_limited);
+  }
 }

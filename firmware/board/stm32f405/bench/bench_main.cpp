@@ -209,8 +209,9 @@ __attribute__((noinline, used)) void bench_inner() {
 
 // The full control step: both loops, as a tick that runs the outer loop does.
 __attribute__((noinline, used)) void bench_step() {
-  g_ctrl->outer_step(g_x, g_ref);
-  const InnerOutput<float>& o = g_ctrl->inner_step(g_x, g_ref);
+  const EulerTrig<float> trig = euler_trig(g_x.euler);  // once for both loops, as ControlTask::tick
+  g_ctrl->outer_step(g_x, g_ref, trig);
+  const InnerOutput<float>& o = g_ctrl->inner_step(g_x, g_ref, trig);
   for (int i = 0; i < 4; ++i) sink(i, o.mixer.rotor_speed(i));
 }
 

@@ -67,48 +67,10 @@ template <class T> class Controller {
   }
 
   // Position NDO (Eq.(3), j = 4..6), position law (NFTSMC: Eq.(28), (35), (36); or a baseline)
-  // and Eq.(39).
-  void outer_step(const State<T>& x, const Reference<T>& ref) {
-    // The applied thrust vector averaged over the period just ended. Without an inner step since
-    // the last outer step there is none: a started NDO then takes the current command's vector;
-    // a first NDO call ignores it (ndo_update starts at d_hat = 0).
-    Vec3<T> v_applied = zero3<T>();
-    if (is_pow2(st_.v_count)) v_applied = st_.v_sum * inverse_pow2<T>(st_.v_count);  // = v_sum / v_count
-    else if (st_.v_count > 0) v_applied = st_.v_sum / T(st_.v_count);
-    else if (st_.ndo_position.started) v_applied = thrust_direction(x.euler) * st_.outer.thrust.u4;
-    st_.v_sum = zero3<T>();
-    st_.v_count = 0;
-    OuterOutput<T>& o = st_.outer;
-    const Vec3<T> drift = position_drift(model_, x.vel);
-    o.d_hat = ndo_update(ndo_pos_, st_.ndo_position, x.vel, drift, v_applied);
-    // As in inner_step: the paper's law by a compare, the baselines' zero d_hat on their paths.
-    if (p_.controller == ControllerKind::Nftsmc) {
-      position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat, o.law);
-    } else {
-      switch (p_.controller) {
-        case ControllerKind::Nftsmc:
-          break;
-        case ControllerKind::IbsSmc:
-          o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, zero3<T>());
-          break;
-        case ControllerKind::Smc:
-          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, zero3<T>());
-          break;
-        case ControllerKind::SmcNdo:
-          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
-          break;
-      }
-    }
-    thrust_vector_to_attitude(thrust_, o.law.u, x.euler(2), o.thrust);
-    if (p_.controller == ControllerKind::IbsSmc) {
-      // Anti-windup: x, y freeze on the tilt cone, z on the U_z floor, each on its output limit.
-      const Vec3<T>& lim = p_.ibs_position.output_limit;
-      const bool sat[3] = {o.thrust.tilt_limited || !(std::fabs(o.law.u(0)) < lim(0)),
-                           o.thrust.tilt_limited || !(std::fabs(o.law.u(1)) < lim(1)),
-                           o.thrust.uz_floored || !(std::fabs(o.law.u(2)) < lim(2))};
-      ibs_advance(st_.ibs_position, p_.ibs_position.gains, o.law.e, outer_dt_, sat);
-    }
-  }
+  // and Eq.(39). trig = euler_trig(x.euler), when the caller has it already (as for inner_step):
+  // Eq.(39) then takes its sin/cos of psi.
+  void outer_step(const State<T>& x, const Reference<T>& ref) { outer_step_body(x, ref, nullptr); }
+  void outer_step(const State<T>& x, const Reference<T>& ref, const EulerTrig<T>& trig) { outer_step_body(x, ref, &trig); }
 
   // Command filter, attitude NDO (Eq.(3), i = 1..3), attitude law (NFTSMC: Eq.(13)-(15); or a
   // baseline), mixer. trig = euler_trig(x.euler), when the caller has it already.
@@ -169,6 +131,52 @@ template <class T> class Controller {
   const MixerCoeffs<T>& mixer_coeffs() const { return mixer_; }
 
  private:
+  // outer_step's body; trig null: Eq.(39) and the rare no-inner-step path evaluate the trig of
+  // x.euler themselves. Inlined into both outer_step forms (trig a constant in each).
+  QC_ALWAYS_INLINE void outer_step_body(const State<T>& x, const Reference<T>& ref, const EulerTrig<T>* trig) {
+    // The applied thrust vector averaged over the period just ended. Without an inner step since
+    // the last outer step there is none: a started NDO then takes the current command's vector;
+    // a first NDO call ignores it (ndo_update starts at d_hat = 0).
+    Vec3<T> v_applied = zero3<T>();
+    if (is_pow2(st_.v_count)) v_applied = st_.v_sum * inverse_pow2<T>(st_.v_count);  // = v_sum / v_count
+    else if (st_.v_count > 0) v_applied = st_.v_sum / T(st_.v_count);
+    else if (st_.ndo_position.started)
+      v_applied = (trig ? thrust_direction(*trig) : thrust_direction(x.euler)) * st_.outer.thrust.u4;
+    st_.v_sum = zero3<T>();
+    st_.v_count = 0;
+    OuterOutput<T>& o = st_.outer;
+    const Vec3<T> drift = position_drift(model_, x.vel);
+    o.d_hat = ndo_update(ndo_pos_, st_.ndo_position, x.vel, drift, v_applied);
+    // As in inner_step: the paper's law by a compare, the baselines' zero d_hat on their paths.
+    if (p_.controller == ControllerKind::Nftsmc) {
+      position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat, o.law);
+    } else {
+      switch (p_.controller) {
+        case ControllerKind::Nftsmc:
+          break;
+        case ControllerKind::IbsSmc:
+          o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, zero3<T>());
+          break;
+        case ControllerKind::Smc:
+          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, zero3<T>());
+          break;
+        case ControllerKind::SmcNdo:
+          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
+          break;
+      }
+    }
+    if (trig) thrust_vector_to_attitude(thrust_, o.law.u, trig->sp, trig->cp, o.thrust);
+    else thrust_vector_to_attitude(thrust_, o.law.u, x.euler(2), o.thrust);
+    if (p_.controller == ControllerKind::IbsSmc) {
+      // Anti-windup: x, y freeze on the tilt cone, z on the U_z floor, each on its output limit.
+      const Vec3<T>& lim = p_.ibs_position.output_limit;
+      const bool sat[3] = {o.thrust.tilt_limited || !(std::fabs(o.law.u(0)) < lim(0)),
+                           o.thrust.tilt_limited || !(std::fabs(o.law.u(1)) < lim(1)),
+                           o.thrust.uz_floored || !(std::fabs(o.law.u(2)) < lim(2))};
+      ibs_advance(st_.ibs_position, p_.ibs_position.gains, o.law.e, outer_dt_, sat);
+    }
+  }
+
   // The baselines' attitude laws (out of line: the paper's law keeps inner_step's registers).
   QC_NOINLINE void baseline_attitude_law(const State<T>& x, const Vec3<T>& drift) {
     InnerOutput<T>& o = st_.inner;

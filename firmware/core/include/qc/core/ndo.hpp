@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "qc/core/compiler.hpp"
+#include "qc/core/finite.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
@@ -49,15 +50,11 @@ template <class T> NdoCoeffs<T> ndo_discretise(const NdoParams<T>& p, T period_s
   return c;
 }
 
-// X2(k) and f(k) kept for the next period, non-finite elements as 0.
+// X2(k) and f(k) kept for the next period, non-finite elements as 0 (branch-free per element).
 template <class T> void ndo_keep_sample(NdoState<T>& QC_RESTRICT st, const Vec3<T>& x2, const Vec3<T>& f) {
-  st.x2_prev = x2;
-  st.f_prev = f;
-  if (!sum_is_finite(x2) || !sum_is_finite(f)) {
-    for (int i = 0; i < 3; ++i) {
-      if (!std::isfinite(x2(i))) st.x2_prev(i) = T(0);
-      if (!std::isfinite(f(i))) st.f_prev(i) = T(0);
-    }
+  for (int i = 0; i < 3; ++i) {
+    st.x2_prev(i) = finite_or_zero(x2(i));
+    st.f_prev(i) = finite_or_zero(f(i));
   }
 }
 

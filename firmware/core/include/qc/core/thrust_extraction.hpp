@@ -3,6 +3,7 @@
 #pragma once
 #include <cmath>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
@@ -35,9 +36,10 @@ template <class T> ThrustExtractionCoeffs<T> thrust_extraction_coeffs(const Thru
 //   U4 = |U|, phi_d = asin((Ux s_psi - Uy c_psi)/U4), theta_d = atan((Ux c_psi + Uy s_psi)/Uz).
 // With a = Ux s_psi - Uy c_psi, b = Ux c_psi + Uy s_psi (a rotation: a^2 + b^2 + Uz^2 = U4^2),
 // phi_d = atan2(a, sqrt(b^2 + Uz^2)), the same angle without asin's division and clamp.
-// Written into `out` (the controller's own record: no copy of the output per tick).
+// Written into `out` (the controller's own record: no copy of the output per tick). sp, cp:
+// sin and cos of psi (m::sincos, as euler_trig gives them: a caller that has them already).
 template <class T>
-void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi,
+void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T sp, T cp,
                                ThrustCommand<T>& QC_RESTRICT out) {
   out.uz_floored = false;
   out.tilt_limited = false;
@@ -66,11 +68,18 @@ void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>
   }
   out.u4 = u4;
   out.u_used = Vec3<T>(ux, uy, uz);
-  T sp, cp;
-  m::sincos(psi, sp, cp);
   const T a = ux * sp - uy * cp, b = ux * cp + uy * sp;
   // phi_d = atan2(a, sqrt(b^2 + uz^2)), theta_d = atan2(b, uz) = atan(b/uz) since uz >= uz_min > 0.
   m::atan2_2(a, std::sqrt(b * b + uz * uz), b, uz, out.phi_d, out.theta_d);
+}
+
+// The same from psi (inlined: one call, as before the sin/cos form).
+template <class T>
+QC_ALWAYS_INLINE void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T psi,
+                               ThrustCommand<T>& QC_RESTRICT out) {
+  T sp, cp;
+  m::sincos(psi, sp, cp);
+  thrust_vector_to_attitude(c, u, sp, cp, out);
 }
 
 template <class T>
