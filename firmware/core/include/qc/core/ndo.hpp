@@ -71,7 +71,7 @@ void ndo_bound(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, Vec3<T> d, co
     st.x2_prev = x2;
     st.f_prev = f;
   } else {
-    for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_clamp(d(i), lim);
+    for (int i = 0; i < 3; ++i) st.d_hat(i) = finite_bits(d(i)) ? clamp(d(i), -lim, lim) : T(0);  // = finite_clamp
     ndo_keep_sample(st, x2, f);
   }
 }

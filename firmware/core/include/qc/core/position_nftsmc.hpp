@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "qc/core/finite.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
@@ -94,7 +95,8 @@ T position_control_axis(const PositionNftsmcCoeffs<T>& c, int i, T eps, T epsdot
                         T s, T drift, T ref_acc, T d_hat) {
   const T bracket = -eps - epsdot - c.v1_g1(i) * eps_pow * epsdot;
   const T u = bracket * c.inv_v2_g2(i) / std::max(epsdot_pow, c.floor_pow) - c.tau(i) * s - drift - d_hat + ref_acc;
-  return finite_clamp(u, c.output_limit(i));
+  // finite_clamp(u, limit) with the finiteness test on the bits (finite.hpp): the same value.
+  return finite_bits(u) ? clamp(u, -c.output_limit(i), c.output_limit(i)) : T(0);
 }
 
 // The same axis from the parameters (one v1, v2, tau, limit): the form the unit tests check.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "qc/core/compiler.hpp"
+#include "qc/core/finite.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
@@ -43,9 +44,9 @@ void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>
                                ThrustCommand<T>& QC_RESTRICT out) {
   out.uz_floored = false;
   out.tilt_limited = false;
-  T ux = std::isfinite(u(0)) ? u(0) : T(0);
-  T uy = std::isfinite(u(1)) ? u(1) : T(0);
-  T uz = std::isfinite(u(2)) ? u(2) : c.uz_min;
+  T ux = finite_or_zero(u(0));  // NaN/Inf -> 0 (a bit test, finite.hpp)
+  T uy = finite_or_zero(u(1));
+  T uz = finite_bits(u(2)) ? u(2) : c.uz_min;
   if (uz < c.uz_min) {
     uz = c.uz_min;
     out.uz_floored = true;
