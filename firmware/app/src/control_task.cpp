@@ -139,7 +139,7 @@ template <class T> void ControlTask<T>::tick() {
       ref_.pos += offset_;
       ref_is_mission_ = true;
     }
-    if (outer_tick) ctrl_.outer_step(x_, ref_);
+    if (outer_tick) ctrl_.outer_step(x_, ref_, trig_);  // trig_ = euler_trig(x_.euler): Eq.(39) reuses its psi terms
   }
   const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_, trig_);
 
