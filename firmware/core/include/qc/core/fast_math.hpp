@@ -218,8 +218,8 @@ struct SincosReduced {
 // above all): no branch for the compiler to split the kernel at.
 QC_ALWAYS_INLINE float sincos_clamp(float a) {
   const std::uint32_t u = bits(a);
-  const std::int32_t d = std::int32_t(0x461C4000u - (u & 0x7FFFFFFFu));  // 1e4f: < 0 iff out
-  return from_bits(u & ~std::uint32_t(d >> 31));
+  const std::uint32_t out = (0x461C4000u - (u & 0x7FFFFFFFu)) >> 31;  // 1e4f: the top bit iff out
+  return from_bits(u & (out - 1u));  // out - 1: all ones when in range, 0 when out
 }
 QC_ALWAYS_INLINE SincosReduced sincos_reduce(float a) {
   constexpr float kMagic = 393216.0f;    // 1.5 * 2^18: rounds to a multiple of 2^-5
