@@ -365,6 +365,7 @@ class Analysis:
         self.branch_dir = {}              # cond branch addr -> set of {"taken", "not"}
         self.it_dir = {}                  # IT-block insn addr -> set of {"exec", "skip"}
         self.labels = {}
+        self.inline_labs = {}             # insn addr -> block labels of the inlined frames it is in
         self.profile = False              # exclusive pessimistic cycles per function (--profile)
         self.fcache = {}
 
@@ -375,8 +376,37 @@ class Analysis:
             return self.funcs[k][2]
         return None
 
+    def resolve_inlined(self, addrs):
+        """Blocks whose function the compiler inlined (QC_ALWAYS_INLINE: the NDO, the mixer):
+        the inline chain of each address from the DWARF line info (addr2line -i), so their
+        cycles count for their block as a call's would."""
+        new = sorted(set(addrs) - self.inline_labs.keys())
+        for k in range(0, len(new), 4000):
+            chunk = new[k:k + 4000]
+            try:
+                out = subprocess.run(["arm-none-eabi-addr2line", "-f", "-i", "-C", "-a", "-e", self.m.elf.path] +
+                                     [f"0x{a:x}" for a in chunk], capture_output=True, text=True, check=True).stdout
+            except (OSError, subprocess.CalledProcessError):
+                out = ""
+            cur, is_name = None, False
+            for line in out.splitlines():  # per address: "0x..", then (function, file:line) per frame
+                if line.startswith("0x"):
+                    cur, is_name = int(line, 16), True
+                    self.inline_labs[cur] = ()
+                    continue
+                is_name, was_name = not is_name, is_name
+                if cur is not None and was_name:
+                    for bname, prefix in BLOCK_FUNCS:
+                        if bname in STEP_BLOCKS and prefix in line and bname not in self.inline_labs[cur]:
+                            self.inline_labs[cur] += (bname,)
+                            break
+            for a in chunk:
+                self.inline_labs.setdefault(a, ())
+
     def run(self, trace):
         m = self.m
+        self.resolve_inlined(trace)
+        inl = self.inline_labs
         tot = [0, 0]
         blocks = {}
         stack = []   # [(return_addr, active labels tuple)]
@@ -423,6 +453,8 @@ class Analysis:
                     if ins.cond not in (CA.ARM_CC_AL, CA.ARM_CC_INVALID) and ins.name == "b" and a in self.it_dir:
                         pass
             cur = active
+            if inl[a]:
+                cur = active + tuple(b for b in inl[a] if b not in active)
             if ins.is_branchy() and ins.name in ("bl", "blx") and taken:
                 lab = self.label_of(nxt)
                 if lab and lab not in active:
