@@ -11,7 +11,8 @@
 //   bench_load()           copies g_bench_in's state and reference into g_x / g_ref (called by
 //                          the tool after each input write, outside the measurement)
 //   bench_step()           Controller<float>::outer_step + inner_step on g_x / g_ref
-//   bench_outer(), bench_inner()   the two halves separately
+//   bench_outer(), bench_inner()   the two halves separately, as the task calls them (the
+//                          Euler sin/cos from bench_load: the task computes them in its estimate)
 //   bench_tick()           ControlTask<float>::tick() with a stub HAL fed from g_bench_in
 //   bench_arm()            ControlTask<float>::arm()
 //   bench_blk_*()          one block on its inputs from g_bench_in (per-block table)
@@ -78,6 +79,7 @@ alignas(Blocks) __attribute__((section(".ccmram"))) unsigned char g_blocks_mem[s
 // The step entries' inputs, loaded by bench_load (the control task keeps its State the same way).
 __attribute__((section(".ccmram"))) State<float> g_x;
 __attribute__((section(".ccmram"))) Reference<float> g_ref;
+__attribute__((section(".ccmram"))) EulerTrig<float> g_trig;  // euler_trig(g_x.euler), for the halves
 
 Params<float>* g_params = nullptr;
 Ctrl* g_ctrl = nullptr;
@@ -195,15 +197,16 @@ __attribute__((noinline, used)) void bench_reset() { g_ctrl->reset(); }
 __attribute__((noinline, used)) void bench_load() {
   g_x = input_state();
   g_ref = input_ref();
+  g_trig = euler_trig(g_x.euler);
 }
 
 __attribute__((noinline, used)) void bench_outer() {
-  g_ctrl->outer_step(g_x, g_ref);
+  g_ctrl->outer_step(g_x, g_ref, g_trig);  // as ControlTask::tick calls it (the trig outside)
   sink(0, g_ctrl->state().outer.thrust.u4);
 }
 
 __attribute__((noinline, used)) void bench_inner() {
-  const InnerOutput<float>& o = g_ctrl->inner_step(g_x, g_ref);
+  const InnerOutput<float>& o = g_ctrl->inner_step(g_x, g_ref, g_trig);
   for (int i = 0; i < 4; ++i) sink(i, o.mixer.rotor_speed(i));
 }
 
