@@ -393,29 +393,6 @@ TEST(ControlTask, HoldTimesKeepTheirMillisecondsAtAnyRate) {
   EXPECT_EQ(c.outer_divider, d.outer_divider);  // rates and dividers are not hold times
 }
 
-namespace {
-// next_mode as first written (the switch alone, without the Armed-and-healthy fast path).
-qc::app::FlightMode reference_next_mode(const qc::app::FailsafeConfig& cfg, qc::app::FailsafeState& st,
-                                        const qc::app::Health& h) {
-  using qc::app::FlightMode;
-  FlightMode next = st.mode;
-  switch (st.mode) {
-    case FlightMode::Armed:
-      if (!h.imu_ok || h.loss_of_control) next = FlightMode::Failsafe;
-      else if (!h.pose_ok) next = FlightMode::Descend;
-      break;
-    case FlightMode::Descend:
-      if (!h.imu_ok || h.loss_of_control || st.ticks_in_mode >= cfg.descend_max_ticks) next = FlightMode::Failsafe;
-      break;
-    case FlightMode::Disarmed:
-    case FlightMode::Failsafe:
-      break;
-  }
-  st.ticks_in_mode = next == st.mode ? st.ticks_in_mode + 1 : 0;
-  st.mode = next;
-  return next;
-}
-}  // namespace
 
 // Every mode x health record x tick count around the descent limit: same mode and same count.
 TEST(Failsafe, NextModeIsTheTransitionTable) {
@@ -430,7 +407,7 @@ TEST(Failsafe, NextModeIsTheTransitionTable) {
         h.pose_ok = bits & 2;
         h.loss_of_control = bits & 4;
         qc::app::FailsafeState a{mode, ticks}, b{mode, ticks};
-        const FlightMode got = qc::app::next_mode(cfg, a, h), want = reference_next_mode(cfg, b, h);
+        const FlightMode got = qc::app::next_mode(cfg, a, h), want = qc::app::next_mode_by_table(cfg, b, h);
         EXPECT_EQ(got, want) << int(mode) << " " << bits << " " << ticks;
         EXPECT_EQ(a.mode, b.mode);
         EXPECT_EQ(a.ticks_in_mode, b.ticks_in_mode);

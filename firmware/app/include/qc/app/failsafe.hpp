@@ -28,12 +28,8 @@ struct FailsafeState {
   std::uint32_t ticks_in_mode = 0;
 };
 
-inline FlightMode next_mode(const FailsafeConfig& cfg, FailsafeState& st, const Health& h) {
-  // The common tick first, on the fall-through path: Armed and healthy stays Armed.
-  if (QC_LIKELY(st.mode == FlightMode::Armed && h.imu_ok && h.pose_ok && !h.loss_of_control)) {
-    ++st.ticks_in_mode;
-    return st.mode;
-  }
+// The transition table: every mode and health record.
+inline FlightMode next_mode_by_table(const FailsafeConfig& cfg, FailsafeState& st, const Health& h) {
   FlightMode next = st.mode;
   switch (st.mode) {
     case FlightMode::Armed:
@@ -50,6 +46,15 @@ inline FlightMode next_mode(const FailsafeConfig& cfg, FailsafeState& st, const 
   st.ticks_in_mode = next == st.mode ? st.ticks_in_mode + 1 : 0;
   st.mode = next;
   return next;
+}
+
+// The table with the common tick first, on the fall-through path: Armed and healthy stays Armed.
+inline FlightMode next_mode(const FailsafeConfig& cfg, FailsafeState& st, const Health& h) {
+  if (QC_LIKELY(st.mode == FlightMode::Armed && h.imu_ok && h.pose_ok && !h.loss_of_control)) {
+    ++st.ticks_in_mode;
+    return st.mode;
+  }
+  return next_mode_by_table(cfg, st, h);
 }
 
 }  // namespace qc::app
