@@ -11,6 +11,16 @@
 namespace qc::sim {
 namespace {
 
+// inner / rate as a whole number of ticks; `flag` names the option in the error when rate is
+// outside (0, inner] or does not divide inner.
+std::uint32_t ticks_per_period(double inner, double rate, const char* flag) {
+  if (!(rate > 0 && rate <= inner)) throw std::invalid_argument(std::string(flag) + " must be in (0, rate-inner]");
+  const double ratio = inner / rate;
+  const auto n = static_cast<std::uint32_t>(std::lround(ratio));
+  if (std::fabs(ratio - double(n)) > 1e-9 * ratio) throw std::invalid_argument(std::string(flag) + " must divide --rate-inner");
+  return n;
+}
+
 template <class T> Params<T> params_by_name(const std::string& name) {
   if (name == "paper") return paper_params<T>();
   if (name == "flight") return flight_params<T>();
@@ -81,11 +91,7 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   const double inner = cfg.rate_inner_hz > 0 ? cfg.rate_inner_hz : double(params.inner_rate_hz);
   const double outer = cfg.rate_outer_hz > 0 ? cfg.rate_outer_hz : double(params.outer_rate_hz);
   if (!(inner >= 50 && inner <= 100000)) throw std::invalid_argument("--rate-inner must be in [50, 100000] Hz");
-  if (!(outer > 0 && outer <= inner)) throw std::invalid_argument("--rate-outer must be in (0, rate-inner]");
-  const double ratio = inner / outer;
-  const auto divider = static_cast<std::uint32_t>(std::lround(ratio));
-  if (std::fabs(ratio - double(divider)) > 1e-9 * ratio)
-    throw std::invalid_argument("--rate-outer must divide --rate-inner");
+  const std::uint32_t divider = ticks_per_period(inner, outer, "--rate-outer");
   if (!(cfg.duration_s > 0 && cfg.duration_s <= 3600)) throw std::invalid_argument("--duration must be in (0, 3600] s");
 
   ScenarioSpec spec = scenario_spec(cfg.scenario);
@@ -105,13 +111,7 @@ template <class T> SilSummary run_typed(const SilConfig& cfg, const SampleSink& 
   const int substeps = std::max(1, int(std::ceil(period / cfg.plant_dt_s - 1e-9)));
   const double h = period / substeps;
   // The pose feed: every tick (0), or at pose_rate_hz, which must divide the inner rate.
-  std::uint32_t pose_divider = 1;
-  if (cfg.pose_rate_hz != 0) {
-    if (!(cfg.pose_rate_hz > 0 && cfg.pose_rate_hz <= inner)) throw std::invalid_argument("--pose-rate must be in (0, rate-inner]");
-    const double r = inner / cfg.pose_rate_hz;
-    pose_divider = static_cast<std::uint32_t>(std::lround(r));
-    if (std::fabs(r - double(pose_divider)) > 1e-9 * r) throw std::invalid_argument("--pose-rate must divide --rate-inner");
-  }
+  const std::uint32_t pose_divider = cfg.pose_rate_hz == 0 ? 1u : ticks_per_period(inner, cfg.pose_rate_hz, "--pose-rate");
   hal::HostHal hal(plant, spec.noise, period, cfg.seed, pose_divider);
   app::TaskConfig tc;
   tc.inner_rate_hz = float(inner);
