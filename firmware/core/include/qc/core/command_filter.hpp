@@ -63,21 +63,40 @@ template <class T> CommandFilterCoeffs<T> command_filter_discretise(const Comman
   return c;
 }
 
-// One period: the outputs are the state after the update and the filter's acceleration there.
+// The stages of one period, shared by command_filter_step and command_filter_step2.
+namespace detail {
 // The first call starts the filter at rest on r (no start-up transient).
-template <class T>
-FilteredCommand<T> command_filter_step(const CommandFilterCoeffs<T>& c, CommandFilterState<T>& QC_RESTRICT st,
-                                       T r) {
+template <class T> QC_ALWAYS_INLINE void command_filter_start(CommandFilterState<T>& st, T r) {
   if (!st.started) {
     st.x1 = r;
     st.x2 = T(0);
     st.started = true;
   }
-  const T x1 = c.a11 * st.x1 + c.a12 * st.x2 + c.b1 * r;
-  const T x2 = c.a21 * st.x1 + c.a22 * st.x2 + c.b2 * r;
+}
+// The state after the update (exact discretisation), before the finiteness fallback.
+template <class T>
+QC_ALWAYS_INLINE void command_filter_advance(const CommandFilterCoeffs<T>& c, const CommandFilterState<T>& st, T r,
+                                             T& x1, T& x2) {
+  x1 = c.a11 * st.x1 + c.a12 * st.x2 + c.b1 * r;
+  x2 = c.a21 * st.x1 + c.a22 * st.x2 + c.b2 * r;
+}
+// The outputs from the (finite) new state: the state and the filter's acceleration there.
+template <class T> QC_ALWAYS_INLINE FilteredCommand<T> command_filter_output(const CommandFilterCoeffs<T>& c, T r, T x1, T x2) {
+  return {x1, x2, c.wn2 * (r - x1) - c.two_zeta_wn * x2};
+}
+}  // namespace detail
+
+// One period: the outputs are the state after the update and the filter's acceleration there.
+// The first call starts the filter at rest on r (no start-up transient).
+template <class T>
+FilteredCommand<T> command_filter_step(const CommandFilterCoeffs<T>& c, CommandFilterState<T>& QC_RESTRICT st,
+                                       T r) {
+  detail::command_filter_start(st, r);
+  T x1, x2;
+  detail::command_filter_advance(c, st, r, x1, x2);
   st.x1 = std::isfinite(x1) ? x1 : r;
   st.x2 = std::isfinite(x2) ? x2 : T(0);
-  return {st.x1, st.x2, c.wn2 * (r - st.x1) - c.two_zeta_wn * st.x2};
+  return detail::command_filter_output(c, r, st.x1, st.x2);
 }
 
 // Two filters with the same coefficients stepped together (the roll and pitch commands): the
@@ -88,21 +107,12 @@ void command_filter_step2(const CommandFilterCoeffs<T>& c, CommandFilterState<T>
                           CommandFilterState<T>& QC_RESTRICT sb, T ra, T rb, FilteredCommand<T>& QC_RESTRICT a,
                           FilteredCommand<T>& QC_RESTRICT b) {
   if (QC_UNLIKELY(!(sa.started && sb.started))) {
-    if (!sa.started) {
-      sa.x1 = ra;
-      sa.x2 = T(0);
-      sa.started = true;
-    }
-    if (!sb.started) {
-      sb.x1 = rb;
-      sb.x2 = T(0);
-      sb.started = true;
-    }
+    detail::command_filter_start(sa, ra);
+    detail::command_filter_start(sb, rb);
   }
-  T xa1 = c.a11 * sa.x1 + c.a12 * sa.x2 + c.b1 * ra;
-  T xa2 = c.a21 * sa.x1 + c.a22 * sa.x2 + c.b2 * ra;
-  T xb1 = c.a11 * sb.x1 + c.a12 * sb.x2 + c.b1 * rb;
-  T xb2 = c.a21 * sb.x1 + c.a22 * sb.x2 + c.b2 * rb;
+  T xa1, xa2, xb1, xb2;
+  detail::command_filter_advance(c, sa, ra, xa1, xa2);
+  detail::command_filter_advance(c, sb, rb, xb1, xb2);
   if (QC_UNLIKELY(!std::isfinite((xa1 + xa2) + (xb1 + xb2)))) {
     xa1 = std::isfinite(xa1) ? xa1 : ra;
     xa2 = std::isfinite(xa2) ? xa2 : T(0);
@@ -113,8 +123,8 @@ void command_filter_step2(const CommandFilterCoeffs<T>& c, CommandFilterState<T>
   sa.x2 = xa2;
   sb.x1 = xb1;
   sb.x2 = xb2;
-  a = {xa1, xa2, c.wn2 * (ra - xa1) - c.two_zeta_wn * xa2};
-  b = {xb1, xb2, c.wn2 * (rb - xb1) - c.two_zeta_wn * xb2};
+  a = detail::command_filter_output(c, ra, xa1, xa2);
+  b = detail::command_filter_output(c, rb, xb1, xb2);
 }
 
 }  // namespace qc
