@@ -315,7 +315,7 @@ TEST(ControlTask, TiltTrigIsReusedOnlyWhileTheAnglesAreTheEstimates) {
     hal.gyro[0] = 0.3f * std::sin(0.2f * float(k));
     hal.gyro[1] = -0.2f + 0.01f * float(k);
     hal.gyro[2] = 0.1f;
-    hal.pose_fresh = k % 5 == 0 || k % 7 == 3;
+    hal.pose_fresh = k >= 3 && (k % 5 == 0 || k % 7 == 3);  // none in ticks 0-2: before the first pose
     hal.pose_nan = k == 21;  // a rejected pose: the angles stay the estimate's
     hal.pose_phi = 0.02f * float(k % 11);
     const qc::Vec3<float> before = task.estimate().euler;

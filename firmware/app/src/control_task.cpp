@@ -83,10 +83,8 @@ template <class T> void ControlTask<T>::update_estimate() {
     x_.euler = attitude_filter_step(att_filter_, x_.euler, x_.euler_rate, accel_, correct);
     x_.pos += x_.vel * dt_;
     set_trig(trig_, x_.euler);  // the angles moved
-  } else if (!pose_ok) {  // no pose yet
-    m::sincos(x_.euler(2), trig_.sp, trig_.cp);
   }
-  // trig_ = euler_trig(x_.euler) from here on
+  // trig_ = euler_trig(x_.euler) from here on (before the first pose both are the zero angles')
   if (imu_age_ > 0 || pose_age_ > 0) ++stats_.stale_ticks;
 }
 
