@@ -50,6 +50,7 @@ import argparse
 import json
 import math
 import os
+import re
 import random
 import struct
 import subprocess
@@ -106,6 +107,11 @@ BLOCK_FUNCS = [("ndo", "qc::ndo_update<"), ("attitude_law", "qc::attitude_nftsmc
                ("estimator", "qc::app::ControlTask<float>::update_estimate("),
                ("telemetry", "qc::app::ControlTask<float>::publish(")]
 STEP_BLOCKS = ("ndo", "attitude_law", "position_law", "eq39", "mixer")
+# The math kernels' share ("math" block): instructions of the fast_math.hpp kernels (inlined:
+# found by their innermost DWARF frame), of C library functions (the naive image's libm) and
+# every VDIV/VSQRT (14 cycles each, Table 7-1).
+KERNEL_FILE = "core/fast_math.hpp"
+LIB_MATH = re.compile(r"^(__ieee754_|__kernel_|__math_|__aeabi_)\w+$|^[a-z][a-z0-9_]*f$")  # sinf, __ieee754_powf
 
 
 # ---------------------------------------------------------------- ELF
@@ -368,6 +374,8 @@ class Analysis:
         self.inline_labs = {}             # insn addr -> block labels of the inlined frames it is in
         self.profile = False              # exclusive pessimistic cycles per function (--profile)
         self.fcache = {}
+        self.kernel_addrs = set()         # insn addrs whose innermost inline frame is a fast_math.hpp kernel
+        self.lib_math = {}                # function name -> is a C library function (libm, soft-float)
 
     def func_of(self, a):
         import bisect
@@ -388,13 +396,18 @@ class Analysis:
                                      [f"0x{a:x}" for a in chunk], capture_output=True, text=True, check=True).stdout
             except (OSError, subprocess.CalledProcessError):
                 out = ""
-            cur, is_name = None, False
+            cur, is_name, first_loc = None, False, False
             for line in out.splitlines():  # per address: "0x..", then (function, file:line) per frame
                 if line.startswith("0x"):
-                    cur, is_name = int(line, 16), True
+                    cur, is_name, first_loc = int(line, 16), True, True
                     self.inline_labs[cur] = ()
                     continue
                 is_name, was_name = not is_name, is_name
+                if cur is not None and not was_name and first_loc:
+                    # the innermost frame: a fast_math.hpp kernel inlined into its caller
+                    first_loc = False
+                    if KERNEL_FILE in line:
+                        self.kernel_addrs.add(cur)
                 if cur is not None and was_name:
                     for bname, prefix in BLOCK_FUNCS:
                         if bname in STEP_BLOCKS and prefix in line and bname not in self.inline_labs[cur]:
@@ -460,11 +473,14 @@ class Analysis:
                 if lab and lab not in active:
                     active = active + (lab,)
                 stack.append((a + ins.size, active))
+            is_math = ins.kind == "fp14" or a in self.kernel_addrs or self.is_lib_math(a)
             for p, pess in ((0, False), (1, True)):
                 c = price(ins, taken, prev_ls, pess) + skipped
                 tot[p] += c
                 for blk in cur:
                     blocks.setdefault(blk, [0, 0])[p] += c
+                if is_math:
+                    blocks.setdefault("math", [0, 0])[p] += c
             if self.profile:
                 fn = self.fcache.get(a)
                 if fn is None:
@@ -486,6 +502,16 @@ class Analysis:
                                    for p in (0, 1)]
             blocks["isr_overhead"] = [tot[p] - ctl[0][p] - ctl[1][p] for p in (0, 1)]
         return dict(opt=tot[0], pess=tot[1], insns=n, blocks=blocks)
+
+    def is_lib_math(self, a):
+        """In a C library math function (newlib's float libm, soft-float helpers)."""
+        fn = self.fcache.get(a)
+        if fn is None:
+            fn = self.fcache[a] = self.func_of(a) or "?"
+        r = self.lib_math.get(fn)
+        if r is None:
+            r = self.lib_math[fn] = bool(LIB_MATH.match(fn))
+        return r
 
     def label_of(self, a):
         lab = self.labels.get(a, 0)
@@ -874,6 +900,8 @@ def block_table(summary, pname):
     o, p = b.get("step_rest", [0, 0])
     rows.append(("rest of the step (command filters, motor model, glue, input copy)", o, p))
     rows.append(("**full control step** (outer_step + inner_step)", d["step"]["opt"], d["step"]["pess"]))
+    o, p = b.get("math", [0, 0])
+    rows.append(("of the step: in math kernels (fast_math.hpp or libm) and VDIV/VSQRT", o, p))
     o, p = bt.get("isr_overhead", [0, 0])
     rows.append(("ISR overhead (tick minus the two steps: estimator, trajectory, failsafe, telemetry)", o, p))
     rows.append(("**whole ISR body** ControlTask::tick()", d["tick"]["opt"], d["tick"]["pess"]))

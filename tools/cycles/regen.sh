@@ -53,11 +53,12 @@ cols = [before, col("naive"), col("fast")]
 rows = [("NDO, both loops (Eq. 3)", "ndo"), ("attitude law (Eq. 11-15)", "attitude_law"),
         ("position law (Eq. 23-36)", "position_law"), ("Eq.(39)", "eq39"), ("mixer", "mixer"),
         ("rest of the step (command filters, motor model, glue)", "step_rest"),
-        ("**full control step**", "step"), ("ISR overhead (estimator, trajectory, failsafe, telemetry)", "isr_overhead"),
+        ("**full control step**", "step"),
+        ("of the step: in the math kernels (fast_math.hpp or libm) and VDIV/VSQRT", "math"), ("ISR overhead (estimator, trajectory, failsafe, telemetry)", "isr_overhead"),
         ("**whole ISR body**", "tick")]
 lines = ["| block (flight set) | before | naive | fast |", "|---|---:|---:|---:|"]
 for label, key in rows:
-    cells = [f"{c[key]:,}" for c in cols]
+    cells = [f"{c[key]:,}" if key in c else "" for c in cols]  # "before" has no math figure
     if label.startswith("**"):
         cells = [f"**{x}**" for x in cells]
     lines.append(f"| {label} | " + " | ".join(cells) + " |")

@@ -58,6 +58,14 @@ g_bench_out: .space 64
   push {r4, lr}
   bl t_alu
   pop {r4, pc}
+  fn t_mathf
+  movs r0, #1
+  bx lr
+  .size t_mathf, . - t_mathf
+  fn t_callm
+  push {r4, lr}
+  bl t_mathf
+  pop {r4, pc}
 """
 
 # (function, optimistic, pessimistic), derivations in the comments
@@ -68,6 +76,15 @@ EXPECT = [
     ("t_loop", 1 + 3 + 2 * 2 + 1 + 2, 1 + 3 + 2 * 4 + 1 + 4),  # movs, 3 subs, bne taken x2, not taken x1, bx
     ("t_push", 4 + (1 + 3 + 1), 4 + (1 + 3 + 3)),     # push 1+N, pop {..pc} 1+N+P
     ("t_call", 3 + 2 + 4 + 4, 3 + 4 + 6 + 6),          # push, bl (1+P), t_alu, pop {r4,pc}
+]
+
+# (function, optimistic, pessimistic) cycles of the "math" block: VDIV/VSQRT and C library math
+# functions (a libm-style name such as t_mathf), nothing else
+EXPECT_MATH = [
+    ("t_alu", 0, 0),
+    ("t_ld", 14, 14),      # the vdiv
+    ("t_call", 0, 0),      # t_alu is not a library math function
+    ("t_callm", 1 + 2, 1 + 4),  # t_mathf's movs, bx (1+P); the caller's push, bl, pop are not
 ]
 
 
@@ -104,6 +121,11 @@ def main():
         ok = r["opt"] == opt and r["pess"] == pess
         bad += not ok
         print(f"{fn:8s} opt {r['opt']:3d} (expect {opt:3d})  pess {r['pess']:3d} (expect {pess:3d})  {'ok' if ok else 'MISMATCH'}")
+    for fn, opt, pess in EXPECT_MATH:
+        got = an.run(m.call(fn, mc.SRAM))["blocks"].get("math", [0, 0])
+        ok = got == [opt, pess]
+        bad += not ok
+        print(f"{fn:8s} math opt {got[0]:3d} (expect {opt:3d})  pess {got[1]:3d} (expect {pess:3d})  {'ok' if ok else 'MISMATCH'}")
     print("selftest:", "FAIL" if bad else "pass")
     return 1 if bad else 0
 
