@@ -242,6 +242,22 @@ class Insn:
         return self.kind in ("branch", "tb") or self.writes_pc
 
 
+def insn_class(ins, taken, is_math):
+    """The --profile breakdown of a trace's pessimistic cycles by instruction class."""
+    if is_math:
+        return "in the math kernels (any class)"
+    k = ins.kind
+    if k == "ls":
+        return "single load/store (LDR/STR/VLDR/VSTR, incl. literal loads)"
+    if k in ("ldm", "vldm"):
+        return "multiple load/store (PUSH/POP/LDM/VLDM/VPUSH)"
+    if ins.is_branchy():
+        return "branch taken" if taken else "branch not taken"
+    if k == "it":
+        return "IT"
+    return "ALU, FP arithmetic, VMOV/VMRS, multiply"
+
+
 def price(ins, taken, prev_ls, pess):
     """Cycles for one executed instruction (DDI 0439B Table 3-1 / Table 7-1)."""
     P = 3 if pess else 1
@@ -425,6 +441,7 @@ class Analysis:
         stack = []   # [(return_addr, active labels tuple)]
         active = ()
         prof = {}
+        classes = {}
         prev_ls = False
         it_pending = []
         n = len(trace)
@@ -486,12 +503,15 @@ class Analysis:
                 if fn is None:
                     fn = self.fcache[a] = self.func_of(a) or "?"
                 prof[fn] = prof.get(fn, 0) + c
+                k = insn_class(ins, taken, is_math)
+                classes[k] = classes.get(k, 0) + c
             prev_ls = ins.kind == "ls" and not ins.writes_pc
         # an IT block left open at the end of the trace: its remaining instructions were skipped
         tot[0] += len(it_pending)
         tot[1] += len(it_pending)
         if self.profile:
             blocks["_profile"] = prof
+            blocks["_classes"] = classes
         ctl = [blocks.get("outer_step", [0, 0]), blocks.get("inner_step", [0, 0])]
         if not (ctl[0][1] or ctl[1][1]) and any(b in blocks for b in STEP_BLOCKS):
             # a bench_step run (outer_step/inner_step inlined into the entry): the rest is the glue
@@ -699,8 +719,9 @@ def sweep(elf_path, quick, want_cov, profile=False):
         def keep(kind, name, res):
             r[kind].append(dict(case=name, opt=res["opt"], pess=res["pess"], insns=res["insns"]))
             prof = res["blocks"].pop("_profile", None)
+            classes = res["blocks"].pop("_classes", None)
             if prof is not None and res["pess"] >= r["profile"].get(kind, (0, None))[0]:
-                r["profile"][kind] = (res["pess"], prof, name)
+                r["profile"][kind] = (res["pess"], prof, name, classes)
             if kind in ("step", "tick"):
                 for b, (o, p) in res["blocks"].items():
                     w = r["blocks_worst"].setdefault(kind, {}).setdefault(b, [0, 0])
@@ -1003,12 +1024,15 @@ def main():
         summaries[v] = summarize(res)
         if a.profile:
             for pname, r in res.items():
-                for kind, (tot, prof, case) in sorted(r["profile"].items()):
+                for kind, (tot, prof, case, classes) in sorted(r["profile"].items()):
                     if kind not in ("step", "tick"):
                         continue
                     print(f"== [{v}] {pname} worst {kind} ({case}): {tot} pessimistic cycles, exclusive per function")
                     for fn, c in sorted(prof.items(), key=lambda x: -x[1])[:14]:
                         print(f"  {c:6d}  {100.0 * c / tot:5.1f} %  {fn[:100]}")
+                    print(f"   by instruction class:")
+                    for k, c in sorted(classes.items(), key=lambda x: -x[1]):
+                        print(f"  {c:6d}  {100.0 * c / tot:5.1f} %  {k}")
         covs[v] = cov
     names = [v for v, _ in variants]
     for v in names:
