@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/finite.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
@@ -113,11 +114,12 @@ T position_control_axis(const PositionNftsmcParams<T>& p, T v1, T v2, T tau, T e
                                ref_acc, d_hat);
 }
 
-// Written into `out` (the controller's own record: no copy of the output per tick).
+// Written into `out` (the controller's own record: no copy of the output per tick). Inlined
+// into the outer step: no call, no stack arguments, drift and d_hat from its registers.
 template <class T>
-void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const Vec3<T>& vel,
-                     const Reference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
-                     PositionLawOutput<T>& QC_RESTRICT out) {
+QC_ALWAYS_INLINE void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const Vec3<T>& vel,
+                                      const Reference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
+                                      PositionLawOutput<T>& QC_RESTRICT out) {
   out.limited = false;
   for (int i = 0; i < 3; ++i) {
     const AxisError<T> err = position_axis_error(pos, vel, ref, i, c.eps_limit, c.epsdot_limit);
