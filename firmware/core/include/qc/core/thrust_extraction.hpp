@@ -39,9 +39,10 @@ template <class T> ThrustExtractionCoeffs<T> thrust_extraction_coeffs(const Thru
 // phi_d = atan2(a, sqrt(b^2 + Uz^2)), the same angle without asin's division and clamp.
 // Written into `out` (the controller's own record: no copy of the output per tick). sp, cp:
 // sin and cos of psi (m::sincos, as euler_trig gives them: a caller that has them already).
+// Inlined into the outer step (no call; the law's U is still in registers).
 template <class T>
-void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T sp, T cp,
-                               ThrustCommand<T>& QC_RESTRICT out) {
+QC_ALWAYS_INLINE void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>& c, const Vec3<T>& u, T sp, T cp,
+                                                ThrustCommand<T>& QC_RESTRICT out) {
   out.uz_floored = false;
   out.tilt_limited = false;
   T ux = finite_or_zero(u(0));  // NaN/Inf -> 0 (a bit test, finite.hpp)
