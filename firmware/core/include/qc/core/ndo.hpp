@@ -61,9 +61,9 @@ template <class T> void ndo_keep_sample(NdoState<T>& QC_RESTRICT st, const Vec3<
 // The new estimate d where the bound may act (some |d_i| >= limit, or d non-finite): a finite
 // sum means every element is finite (NaN and Inf propagate), then each element is bounded and
 // X2, f are kept as is (a finite d means finite X2 and f: see ndo_update); else the per-element
-// fallbacks.
+// fallbacks. Inlined (the non-finite worst case then needs no call and no reload of d_hat).
 template <class T>
-void ndo_bound(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, Vec3<T> d, const Vec3<T>& x2, const Vec3<T>& f) {
+QC_ALWAYS_INLINE void ndo_bound(const NdoCoeffs<T>& c, NdoState<T>& QC_RESTRICT st, Vec3<T> d, const Vec3<T>& x2, const Vec3<T>& f) {
   const T lim = c.estimate_limit;
   if (sum_is_finite(d)) {
     for (int i = 0; i < 3; ++i) d(i) = clamp(d(i), -lim, lim);
