@@ -56,6 +56,28 @@ TEST(ThrustExtraction, NonFiniteInputIsSafe) {
   EXPECT_TRUE(std::isfinite(cmd.u4) && std::isfinite(cmd.phi_d) && std::isfinite(cmd.theta_d));
 }
 
+// Each non-finite element is replaced on its own (x, y by 0, z by uz_min), also when another is
+// finite; finite elements whose sum overflows are kept (the one-sum test's slow path).
+TEST(ThrustExtraction, NonFiniteElementsAreReplacedOneByOne) {
+  const auto c = qc::thrust_extraction_coeffs(qc::ThrustExtractionParams<float>{});
+  const float big = 3e38f, zmin = c.uz_min;
+  const Vec3<float> in[] = {{NAN, 3, 5}, {2, INFINITY, 5}, {2, 3, NAN}, {INFINITY, -INFINITY, INFINITY}, {big, 0, big}};
+  const Vec3<float> kept[] = {{0, 3, 5}, {2, 0, 5}, {2, 3, zmin}, {0, 0, zmin}, {big, 0, big}};
+  for (int k = 0; k < 5; ++k) {
+    qc::ThrustCommand<float> a, b;
+    qc::thrust_vector_to_attitude(c, in[k], 0.3f, a);
+    qc::thrust_vector_to_attitude(c, kept[k], 0.3f, b);
+    ASSERT_EQ(std::memcmp(&a.u4, &b.u4, sizeof(float)), 0) << k;
+    ASSERT_EQ(std::memcmp(&a.phi_d, &b.phi_d, sizeof(float)), 0) << k;
+    ASSERT_EQ(std::memcmp(&a.theta_d, &b.theta_d, sizeof(float)), 0) << k;
+    ASSERT_EQ(a.u_used, b.u_used) << k;
+    ASSERT_EQ(a.uz_floored, b.uz_floored) << k;
+  }
+  qc::ThrustCommand<float> o;
+  qc::thrust_vector_to_attitude(c, in[4], 0.3f, o);
+  EXPECT_EQ(o.u4, c.u4_max);  // kept, then scaled to |U4| <= u4_max (not zeroed to the floor)
+}
+
 // The sin/cos form (the caller's euler_trig) gives the psi form's outputs bit for bit.
 TEST(ThrustExtraction, SinCosFormIsThePsiForm) {
   const auto c = qc::thrust_extraction_coeffs(qc::ThrustExtractionParams<float>{});

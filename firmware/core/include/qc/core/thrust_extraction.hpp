@@ -45,9 +45,14 @@ QC_ALWAYS_INLINE void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>&
                                                 ThrustCommand<T>& QC_RESTRICT out) {
   out.uz_floored = false;
   out.tilt_limited = false;
-  T ux = finite_or_zero(u(0));  // NaN/Inf -> 0 (a bit test, finite.hpp)
-  T uy = finite_or_zero(u(1));
-  T uz = finite_bits(u(2)) ? u(2) : c.uz_min;
+  T ux = u(0), uy = u(1), uz = u(2);
+  // NaN/Inf -> 0 (x, y) and uz_min (z). A finite sum means finite elements (the laws' U always
+  // is): one test on the common path, the per-element bit tests (finite.hpp) only after it fails.
+  if (QC_UNLIKELY(!sum_is_finite(u))) {
+    ux = finite_or_zero(ux);
+    uy = finite_or_zero(uy);
+    uz = finite_bits(uz) ? uz : c.uz_min;
+  }
   if (uz < c.uz_min) {
     uz = c.uz_min;
     out.uz_floored = true;
