@@ -126,8 +126,9 @@ QC_ALWAYS_INLINE void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Ve
     out.e(i) = err.e;
     out.edot(i) = err.edot;
   }
-  // The powers of all three axes first: each exponent's dispatch once (eval3).
-  const Vec3<T> eps_pow = eval3(c.eps_pow, out.e), epsdot_pow = eval3(c.epsdot_pow, out.edot);
+  // The powers of all three axes first: each exponent's dispatch once (eval3); epsdot's (the
+  // fractional one in the p/q reading) first, which leaves fewer values live across it.
+  const Vec3<T> epsdot_pow = eval3(c.epsdot_pow, out.edot), eps_pow = eval3(c.eps_pow, out.e);
   for (int i = 0; i < 3; ++i) {
     const T eps = out.e(i), epsdot = out.edot(i);
     out.s(i) = position_sliding_surface_from_powers(eps, epsdot, c.v_eps(i), c.v_epsdot(i), eps_pow(i),
