@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/finite.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
@@ -113,19 +114,21 @@ T position_control_axis(const PositionNftsmcParams<T>& p, T v1, T v2, T tau, T e
                                ref_acc, d_hat);
 }
 
-// Written into `out` (the controller's own record: no copy of the output per tick).
+// Written into `out` (the controller's own record: no copy of the output per tick). Inlined
+// into the outer step: no call, no stack arguments, drift and d_hat from its registers.
 template <class T>
-void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const Vec3<T>& vel,
-                     const Reference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
-                     PositionLawOutput<T>& QC_RESTRICT out) {
+QC_ALWAYS_INLINE void position_nftsmc(const PositionNftsmcCoeffs<T>& c, const Vec3<T>& pos, const Vec3<T>& vel,
+                                      const Reference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
+                                      PositionLawOutput<T>& QC_RESTRICT out) {
   out.limited = false;
   for (int i = 0; i < 3; ++i) {
     const AxisError<T> err = position_axis_error(pos, vel, ref, i, c.eps_limit, c.epsdot_limit);
     out.e(i) = err.e;
     out.edot(i) = err.edot;
   }
-  // The powers of all three axes first: each exponent's dispatch once (eval3).
-  const Vec3<T> eps_pow = eval3(c.eps_pow, out.e), epsdot_pow = eval3(c.epsdot_pow, out.edot);
+  // The powers of all three axes first: each exponent's dispatch once (eval3); epsdot's (the
+  // fractional one in the p/q reading) first, which leaves fewer values live across it.
+  const Vec3<T> epsdot_pow = eval3(c.epsdot_pow, out.edot), eps_pow = eval3(c.eps_pow, out.e);
   for (int i = 0; i < 3; ++i) {
     const T eps = out.e(i), epsdot = out.edot(i);
     out.s(i) = position_sliding_surface_from_powers(eps, epsdot, c.v_eps(i), c.v_epsdot(i), eps_pow(i),
