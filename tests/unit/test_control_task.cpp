@@ -427,3 +427,44 @@ TEST(ControlTask, PhasesFollowTheTickCountThroughItsWrap) {
     }
   }
 }
+
+TEST(ControlTask, OuterTickReferenceIsItsTicksTrajectoryPlusTheOffsetSetBeforeIt) {
+  // The task evaluates an outer-loop tick's trajectory on the tick before it (at construction
+  // for tick 0) and adds the offset on the outer-loop tick itself. Checked bit for bit on every
+  // outer-loop and telemetry tick, with a new offset before every tick, through a pose-loss
+  // descent, failsafe and re-arming.
+  ScriptedHal hal;
+  qc::app::TaskConfig cfg = Fixture::make_cfg();  // outer loop every 4th tick, 20-tick hold
+  cfg.telemetry_divider = 10;
+  const qc::Params<float> params = qc::flight_params<float>();
+  qc::app::ControlTask<float> task(hal, params, cfg);
+  task.arm();
+  const qc::PhaseClock clock = qc::phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz));
+  const float dt = 1.0f / cfg.inner_rate_hz;
+  int checked = 0;
+  for (std::uint32_t k = 0; k < 200; ++k) {
+    hal.pose = k >= 60 && k < 130 ? ScriptedHal::Feed::Silent : ScriptedHal::Feed::Good;  // descend
+    hal.imu = k >= 85 && k < 120 ? ScriptedHal::Feed::Silent : ScriptedHal::Feed::Good;   // failsafe
+    if (k == 130) {
+      ASSERT_EQ(task.mode(), qc::app::FlightMode::Failsafe);
+      task.disarm();
+      task.arm();
+    }
+    const qc::Vec3<float> offset(0.01f * float(k), -0.02f * float(k % 7), 0.5f + 0.003f * float(k));
+    task.set_position_offset(offset);
+    task.tick();
+    if (task.mode() == qc::app::FlightMode::Descend || (k % 4 != 0 && k % 10 != 1)) continue;
+    qc::Reference<float> want = qc::trajectory_at_phase(params.trajectory, qc::phase_at<float>(clock, k), float(k) * dt);
+    want.pos += offset;
+    const qc::Reference<float>& got = task.reference();
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(got.pos(i), want.pos(i)) << "tick " << k << " axis " << i;
+      ASSERT_EQ(got.vel(i), want.vel(i)) << "tick " << k << " axis " << i;
+      ASSERT_EQ(got.acc(i), want.acc(i)) << "tick " << k << " axis " << i;
+    }
+    ASSERT_EQ(got.yaw, want.yaw) << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+  EXPECT_EQ(task.mode(), qc::app::FlightMode::Armed);
+}

@@ -154,3 +154,36 @@ TEST(PhaseClock, MatchesOmegaTModuloTwoPi) {
     }
   }
 }
+
+TEST(Trajectory, IntoARecordWritesEveryField) {
+  // The task evaluates into records that hold an older reference: every field must be written,
+  // for both kinds, with the values of the returning form.
+  qc::TrajectoryParams<float> p;
+  p.radius = 1.5f;
+  p.omega = 0.7f;
+  p.hover_point = qc::Vec3<float>(1, 2, 3);
+  for (const auto kind : {qc::TrajectoryKind::PaperHelix, qc::TrajectoryKind::Hover}) {
+    p.kind = kind;
+    qc::Reference<float> r;
+    r.pos = r.vel = r.acc = qc::Vec3<float>::Constant(7.0f);
+    r.yaw = r.yaw_rate = r.yaw_acc = 7.0f;
+    qc::trajectory_at_phase(p, 0.3f, 2.0f, r);
+    float s, c;
+    qc::m::sincos(0.3f, s, c);
+    const bool helix = kind == qc::TrajectoryKind::PaperHelix;
+    const qc::Vec3<float> pos = helix ? qc::Vec3<float>(1.5f * s, 1.5f * c, 6.0f) : p.hover_point;
+    const qc::Vec3<float> vel = helix ? qc::Vec3<float>(1.5f * 0.7f * c, -1.5f * 0.7f * s, 3.0f) : qc::zero3<float>();
+    const qc::Vec3<float> acc =
+        helix ? qc::Vec3<float>(-1.5f * 0.7f * 0.7f * s, -1.5f * 0.7f * 0.7f * c, 0.0f) : qc::zero3<float>();
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(r.pos(i), pos(i)) << i;
+      EXPECT_EQ(r.vel(i), vel(i)) << i;
+      EXPECT_EQ(r.acc(i), acc(i)) << i;
+    }
+    EXPECT_EQ(r.yaw, p.yaw);
+    EXPECT_EQ(r.yaw_rate, 0.0f);
+    EXPECT_EQ(r.yaw_acc, 0.0f);
+    const qc::Reference<float> v = qc::trajectory_at_phase(p, 0.3f, 2.0f);
+    EXPECT_EQ(std::memcmp(&v, &r, sizeof r), 0);
+  }
+}

@@ -19,7 +19,15 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
       period_s_(1.0 / double(cfg.inner_rate_hz)),
       phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))),
       att_filter_(attitude_filter_coeffs(AttitudeFilterParams<T>{}, dt_, cfg.outer_divider)),
-      ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {}
+      ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {
+  trajectory_at_tick(0, *other_reference());  // tick 0 is an outer-loop tick
+}
+
+// The trajectory at a tick into r, without the offset.
+template <class T> QC_ALWAYS_INLINE void ControlTask<T>::trajectory_at_tick(std::uint32_t tick, Reference<T>& r) const {
+  // t in T: float keeps whole ticks exactly to 2^24 ticks, then rounds t by 6e-8 relative.
+  trajectory_at_phase(ctrl_.params().trajectory, phase_at<T>(phase_clock_, tick), T(tick) * dt_, r);
+}
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good
 // estimate (attitude by the Euler rates, position by the velocity) for a bounded time.
@@ -121,8 +129,8 @@ template <class T> void ControlTask<T>::tick() {
   const std::uint32_t n = cfg_.telemetry_divider;
   const bool telemetry_tick = n <= 1 || telemetry_phase_ == 1;  // stats_.ticks % n == 1
   if (mode == FlightMode::Descend) {  // level, yaw held, fixed thrust; the position loop is off
-    ref_ = Reference<T>{};
-    ref_.yaw = descend_yaw_;
+    *ref_ = Reference<T>{};
+    ref_->yaw = descend_yaw_;
     ref_is_mission_ = false;
     ctrl_.command_level(descend_u4_);
   } else {
@@ -130,16 +138,18 @@ template <class T> void ControlTask<T>::tick() {
     // The reference is evaluated where it is read: on outer-loop ticks (position terms) and
     // telemetry ticks. Between them the inner loop reads only its yaw terms, which every
     // trajectory here keeps constant (TrajectoryParams::yaw), so holding them is exact.
-    if (outer_tick || telemetry_tick || !ref_is_mission_) {
-      // t in T: float keeps whole ticks exactly to 2^24 ticks, then rounds t by 6e-8 relative.
-      ref_ = trajectory_at_phase(ctrl_.params().trajectory, phase_at<T>(phase_clock_, stats_.ticks),
-                                 T(stats_.ticks) * dt_);
-      ref_.pos += offset_;
+    if (outer_tick) {  // the trajectory was evaluated on the tick before
+      ref_ = other_reference();
+      ref_->pos += offset_;
+      ref_is_mission_ = true;
+      ctrl_.outer_step(x_, *ref_, trig_);  // trig_ = euler_trig(x_.euler): Eq.(39) reuses its psi terms
+    } else if (telemetry_tick || !ref_is_mission_) {
+      trajectory_at_tick(stats_.ticks, *ref_);
+      ref_->pos += offset_;
       ref_is_mission_ = true;
     }
-    if (outer_tick) ctrl_.outer_step(x_, ref_, trig_);  // trig_ = euler_trig(x_.euler): Eq.(39) reuses its psi terms
   }
-  const InnerOutput<T>& in = ctrl_.inner_step(x_, ref_, trig_);
+  const InnerOutput<T>& in = ctrl_.inner_step(x_, *ref_, trig_);
 
   cmd_.armed = mode == FlightMode::Armed || mode == FlightMode::Descend;
   if (QC_LIKELY(cmd_.armed)) {  // the flying tick on the fall-through path
@@ -160,6 +170,9 @@ template <class T> void ControlTask<T>::tick() {
   ++stats_.ticks;
   outer_phase_ = next_phase(outer_phase_, cfg_.outer_divider, stats_.ticks);
   telemetry_phase_ = next_phase(telemetry_phase_, n, stats_.ticks);
+  if (QC_UNLIKELY(outer_phase_ == 0)) {  // the next tick is an outer-loop tick: its trajectory now
+    trajectory_at_tick(stats_.ticks, *other_reference());
+  }
 }
 
 template <class T> void ControlTask<T>::publish(const InnerOutput<T>& in, std::uint32_t cycles) {
@@ -171,7 +184,7 @@ template <class T> void ControlTask<T>::publish(const InnerOutput<T>& in, std::u
   put(rec_.pos, x_.pos);
   put(rec_.vel, x_.vel);
   put(rec_.ref_euler, in.ref.angle);
-  put(rec_.ref_pos, ref_.pos);
+  put(rec_.ref_pos, ref_->pos);
   for (int i = 0; i < 4; ++i) {
     rec_.u_cmd[i] = float(in.u_cmd(i));
     rec_.rotor[i] = cmd_.rotor_rad_s[i];

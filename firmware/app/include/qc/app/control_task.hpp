@@ -66,6 +66,8 @@ struct TaskStats {
 template <class T> class ControlTask {
  public:
   ControlTask(hal::Hal& hal, const Params<T>& params, const TaskConfig& cfg);
+  ControlTask(const ControlTask&) = delete;  // ref_ points into the task's own records
+  ControlTask& operator=(const ControlTask&) = delete;
 
   void arm() {
     if (fs_.mode == FlightMode::Disarmed) fs_ = FailsafeState{FlightMode::Armed, 0};
@@ -78,13 +80,15 @@ template <class T> class ControlTask {
   FlightMode mode() const { return fs_.mode; }
   const TaskStats& stats() const { return stats_; }
   const State<T>& estimate() const { return x_; }
-  const Reference<T>& reference() const { return ref_; }
+  const Reference<T>& reference() const { return *ref_; }
   const Controller<T>& controller() const { return ctrl_; }
   const EulerTrig<T>& trig() const { return trig_; }  // sin/cos of estimate().euler
   double time_s() const { return double(stats_.ticks) * period_s_; }  // host/log use, not per tick
 
  private:
   void update_estimate();
+  void trajectory_at_tick(std::uint32_t tick, Reference<T>& r) const;
+  Reference<T>* other_reference() { return ref_ == &refs_[0] ? &refs_[1] : &refs_[0]; }
   bool loss_of_control();
   void publish(const InnerOutput<T>& in, std::uint32_t cycles);
 
@@ -96,8 +100,13 @@ template <class T> class ControlTask {
   PhaseClock phase_clock_{};  // the trajectory phase from the tick count (no double per tick)
   State<T> x_{};
   EulerTrig<T> trig_{};  // euler_trig(x_.euler) between ticks (both zero-angle at construction), set by update_estimate
-  Reference<T> ref_{};
-  bool ref_is_mission_ = false;  // ref_ holds the trajectory (not the Descend reference)
+  // The reference the ticks read is *ref_, one of refs_. The other record holds the trajectory
+  // (no offset) at the next outer-loop tick: evaluated at the end of the tick before it (in any
+  // mode) and at construction for tick 0, so the outer-loop tick, the longest, only switches
+  // records and adds the offset.
+  Reference<T> refs_[2]{};
+  Reference<T>* ref_ = &refs_[0];
+  bool ref_is_mission_ = false;  // the reference is the trajectory (not the Descend reference)
   FailsafeState fs_{};
   T descend_yaw_ = T(0), descend_u4_ = T(0);
   Vec3<T> offset_ = zero3<T>();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "qc/core/compiler.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 
@@ -19,13 +20,17 @@ template <class T> struct TrajectoryParams {
   Vec3<T> hover_point = zero3<T>();
 };
 
-// The reference at phase = omega t wrapped to [-pi, pi) and time t_s, all in T.
-template <class T> Reference<T> trajectory_at_phase(const TrajectoryParams<T>& p, T phase, T t_s) {
-  Reference<T> r;
+// The reference at phase = omega t wrapped to [-pi, pi) and time t_s, all in T, written into
+// every field of r (the caller's record: no temporary and copy).
+template <class T> QC_ALWAYS_INLINE void trajectory_at_phase(const TrajectoryParams<T>& p, T phase, T t_s, Reference<T>& r) {
   r.yaw = p.yaw;
+  r.yaw_rate = T(0);
+  r.yaw_acc = T(0);
   if (p.kind == TrajectoryKind::Hover) {
     r.pos = p.hover_point;
-    return r;
+    r.vel = zero3<T>();
+    r.acc = zero3<T>();
+    return;
   }
   T s, c;
   m::sincos(phase, s, c);
@@ -33,6 +38,11 @@ template <class T> Reference<T> trajectory_at_phase(const TrajectoryParams<T>& p
   r.pos = Vec3<T>(a * s, a * c, p.climb_rate * t_s);
   r.vel = Vec3<T>(a * w * c, -a * w * s, p.climb_rate);
   r.acc = Vec3<T>(-a * w * w * s, -a * w * w * c, T(0));
+}
+
+template <class T> Reference<T> trajectory_at_phase(const TrajectoryParams<T>& p, T phase, T t_s) {
+  Reference<T> r;
+  trajectory_at_phase(p, phase, t_s, r);
   return r;
 }
 
