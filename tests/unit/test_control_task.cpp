@@ -429,8 +429,8 @@ TEST(ControlTask, PhasesFollowTheTickCountThroughItsWrap) {
 }
 
 TEST(ControlTask, OuterTickReferenceIsItsTicksTrajectoryPlusTheOffsetSetBeforeIt) {
-  // The task evaluates an outer-loop tick's trajectory on the tick before it (at construction
-  // for tick 0) and adds the offset on the outer-loop tick itself. Checked bit for bit on every
+  // The task evaluates an outer-loop tick's reference on the tick before it (at construction
+  // for tick 0), and again when the offset changes between ticks. Checked bit for bit on every
   // outer-loop and telemetry tick, with a new offset before every tick, through a pose-loss
   // descent, failsafe and re-arming.
   ScriptedHal hal;
@@ -467,4 +467,20 @@ TEST(ControlTask, OuterTickReferenceIsItsTicksTrajectoryPlusTheOffsetSetBeforeIt
   }
   EXPECT_GT(checked, 40);
   EXPECT_EQ(task.mode(), qc::app::FlightMode::Armed);
+}
+
+TEST(ControlTask, NextOuterTickFollowsThePhaseThroughTheWrap) {
+  // next_phase_zero_tick is the first tick, from the given one on, that next_phase gives phase 0
+  // (set_position_offset prepares that outer-loop tick's reference), across the 32-bit wrap too.
+  for (std::uint32_t div : {1u, 3u, 4u, 10u, 16u, 160u}) {
+    for (std::uint32_t start : {0u, 0xFFFFFFFFu - 400u}) {
+      std::uint32_t ticks = start, phase = start % div;
+      for (int k = 0; k < 800; ++k) {
+        std::uint32_t t = ticks, p = phase;
+        while (p != 0) p = qc::app::next_phase(p, div, ++t);
+        ASSERT_EQ(qc::app::next_phase_zero_tick(ticks, phase, div), t) << "divider " << div << " ticks " << ticks;
+        phase = qc::app::next_phase(phase, div, ++ticks);
+      }
+    }
+  }
 }

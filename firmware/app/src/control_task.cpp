@@ -20,7 +20,21 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
       phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))),
       att_filter_(attitude_filter_coeffs(AttitudeFilterParams<T>{}, dt_, cfg.outer_divider)),
       ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {
-  trajectory_at_tick(0, *other_reference());  // tick 0 is an outer-loop tick
+  prepare_outer_reference(0);  // tick 0 is an outer-loop tick
+}
+
+// The reference at the outer-loop tick `tick` into the record the ticks do not read.
+template <class T> void ControlTask<T>::prepare_outer_reference(std::uint32_t tick) {
+  Reference<T>& r = *other_reference();
+  trajectory_at_tick(tick, r);
+  r.pos += offset_;
+}
+
+// Between ticks (the SIL's fault injection): the next outer-loop tick's reference is prepared
+// again with the new offset.
+template <class T> void ControlTask<T>::set_position_offset(const Vec3<T>& offset) {
+  offset_ = offset;
+  prepare_outer_reference(next_phase_zero_tick(stats_.ticks, outer_phase_, cfg_.outer_divider));
 }
 
 // The trajectory at a tick into r, without the offset.
@@ -138,9 +152,8 @@ template <class T> void ControlTask<T>::tick() {
     // The reference is evaluated where it is read: on outer-loop ticks (position terms) and
     // telemetry ticks. Between them the inner loop reads only its yaw terms, which every
     // trajectory here keeps constant (TrajectoryParams::yaw), so holding them is exact.
-    if (outer_tick) {  // the trajectory was evaluated on the tick before
+    if (outer_tick) {  // prepared on the tick before
       ref_ = other_reference();
-      ref_->pos += offset_;
       ref_is_mission_ = true;
       ctrl_.outer_step(x_, *ref_, trig_);  // trig_ = euler_trig(x_.euler): Eq.(39) reuses its psi terms
     } else if (telemetry_tick || !ref_is_mission_) {
@@ -170,9 +183,7 @@ template <class T> void ControlTask<T>::tick() {
   ++stats_.ticks;
   outer_phase_ = next_phase(outer_phase_, cfg_.outer_divider, stats_.ticks);
   telemetry_phase_ = next_phase(telemetry_phase_, n, stats_.ticks);
-  if (QC_UNLIKELY(outer_phase_ == 0)) {  // the next tick is an outer-loop tick: its trajectory now
-    trajectory_at_tick(stats_.ticks, *other_reference());
-  }
+  if (QC_UNLIKELY(outer_phase_ == 0)) prepare_outer_reference(stats_.ticks);  // the next tick's
 }
 
 template <class T> void ControlTask<T>::publish(const InnerOutput<T>& in, std::uint32_t cycles) {

@@ -51,6 +51,13 @@ inline std::uint32_t next_phase(std::uint32_t phase, std::uint32_t divider, std:
   return (++phase == divider || ticks_after == 0) ? 0u : phase;
 }
 
+// The first tick from `ticks` on (itself included) whose phase is 0, given its phase: the count
+// plus the ticks left in the period, or 0 if the 32-bit count wraps first (next_phase restarts there).
+inline std::uint32_t next_phase_zero_tick(std::uint32_t ticks, std::uint32_t phase, std::uint32_t divider) {
+  const std::uint32_t next = ticks + (phase == 0 ? 0u : divider - phase);
+  return next < ticks ? 0u : next;
+}
+
 struct TaskStats {
   std::uint32_t ticks = 0;
   std::uint32_t imu_faults = 0;   // non-finite or implausible IMU samples rejected
@@ -75,7 +82,7 @@ template <class T> class ControlTask {
   void disarm() { fs_ = FailsafeState{}; }
   void tick();
   // Setpoint offset added to the mission reference (a ground-station nudge; SIL fault injection).
-  void set_position_offset(const Vec3<T>& offset) { offset_ = offset; }
+  void set_position_offset(const Vec3<T>& offset);
 
   FlightMode mode() const { return fs_.mode; }
   const TaskStats& stats() const { return stats_; }
@@ -88,6 +95,7 @@ template <class T> class ControlTask {
  private:
   void update_estimate();
   void trajectory_at_tick(std::uint32_t tick, Reference<T>& r) const;
+  void prepare_outer_reference(std::uint32_t tick);
   Reference<T>* other_reference() { return ref_ == &refs_[0] ? &refs_[1] : &refs_[0]; }
   bool loss_of_control();
   void publish(const InnerOutput<T>& in, std::uint32_t cycles);
@@ -100,10 +108,10 @@ template <class T> class ControlTask {
   PhaseClock phase_clock_{};  // the trajectory phase from the tick count (no double per tick)
   State<T> x_{};
   EulerTrig<T> trig_{};  // euler_trig(x_.euler) between ticks (both zero-angle at construction), set by update_estimate
-  // The reference the ticks read is *ref_, one of refs_. The other record holds the trajectory
-  // (no offset) at the next outer-loop tick: evaluated at the end of the tick before it (in any
-  // mode) and at construction for tick 0, so the outer-loop tick, the longest, only switches
-  // records and adds the offset.
+  // The reference the ticks read is *ref_, one of refs_. The other record holds the reference
+  // (trajectory plus offset) at the next outer-loop tick: evaluated at the end of the tick before
+  // it (in any mode), at construction for tick 0, and again by set_position_offset, so the
+  // outer-loop tick, the longest, only switches records.
   Reference<T> refs_[2]{};
   Reference<T>* ref_ = &refs_[0];
   bool ref_is_mission_ = false;  // the reference is the trajectory (not the Descend reference)
