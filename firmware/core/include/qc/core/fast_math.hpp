@@ -95,8 +95,15 @@ constexpr Table<float, 160> make_sin_table() {
   }
   return t;
 }
-inline constexpr Table<Log2Entry, 64> kLog2Table = make_log2_table();
-inline constexpr Table<float, 64> kExp2Table = make_exp2_table();
+// The exp2 and log2 tables in one object, so one base register addresses both (the laws call
+// the two kernels in one block: no second table address to load).
+struct Exp2Log2Tables {
+  Table<float, 64> exp2;
+  Table<Log2Entry, 64> log2;
+};
+inline constexpr Exp2Log2Tables kExp2Log2Tables = {make_exp2_table(), make_log2_table()};
+inline constexpr const Table<Log2Entry, 64>& kLog2Table = kExp2Log2Tables.log2;
+inline constexpr const Table<float, 64>& kExp2Table = kExp2Log2Tables.exp2;
 inline constexpr Table<float, 160> kSinTable = make_sin_table();
 constexpr float kRoundMagic = 12582912.0f;  // 1.5 * 2^23: x + magic rounds x to an integer
 }  // namespace detail
