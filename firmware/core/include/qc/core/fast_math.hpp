@@ -131,8 +131,9 @@ QC_ALWAYS_INLINE float fast_exp2_64ths(float z) {  // 2^(z/64), z = 64 y in [-80
   const std::uint32_t n_bits = detail::bits(t);  // 0x4B400000 + n: low bits are n (two's complement)
   const float r = z - (t - detail::kRoundMagic);
   const float er = 1.0f + r * (0.0108304247f + r * 5.86490496e-5f);  // ln2/64, (ln2/64)^2/2
-  // (n & ~63) << 17 == (n div 64) << 23, and the 0x4B400000 offset shifts out entirely.
-  const std::uint32_t scale = detail::bits(detail::kExp2Table.e[n_bits & 63u]) + ((n_bits << 17) & 0xFF800000u);
+  // (n div 64) << 23 from n_bits's bits 6..14 (the 0x4B400000 offset shifts out entirely): two
+  // shifts with immediates, so no register holds a mask.
+  const std::uint32_t scale = detail::bits(detail::kExp2Table.e[n_bits & 63u]) + ((n_bits >> 6) << 23);
   return detail::from_bits(scale) * er;
 }
 
