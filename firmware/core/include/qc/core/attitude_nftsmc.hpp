@@ -108,12 +108,13 @@ template <class T>
 void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, const Vec3<T>& rate,
                      const AttitudeReference<T>& ref, const Vec3<T>& drift, const Vec3<T>& d_hat,
                      AttitudeLawOutput<T>& QC_RESTRICT out) {
+  // The errors first, so the channel loop has no yaw-only branch (the wrap) inside.
+  for (int i = 0; i < 3; ++i) out.e(i) = attitude_angle_error<T>(angle, ref.angle, i);
   bool limited = false;  // a local, or'ed without a branch, stored once
   for (int i = 0; i < 3; ++i) {
-    const T e = attitude_angle_error<T>(angle, ref.angle, i);
+    const T e = out.e(i);
     const T edot = rate(i) - ref.rate(i);
     const T edot_pow = attitude_edot_power(edot, c.gamma_minus_1_64);
-    out.e(i) = e;
     out.edot(i) = edot;
     out.s(i) = attitude_sliding_surface_from_power(e, edot, c.lambda(i), edot_pow);
     out.u(i) = attitude_control_channel(c, i, out.s(i), edot, edot_pow, drift(i), ref.acc(i), d_hat(i));
