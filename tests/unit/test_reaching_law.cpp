@@ -87,7 +87,7 @@ TEST(ReachingLaw, CoefficientRangesKeepEveryExponentialInRange) {
   const auto c = qc::reaching_law_coeffs(p);
   EXPECT_EQ(c.alpha_64, 64.0f * 2.0f);  // the exponents are stored times 64 (exp2_64ths)
   EXPECT_EQ(c.beta_64, 0.0f);
-  EXPECT_NEAR(c.c1_log2e_64, 64.0f * 80.0f * 1.4426950f, 0.1f);
+  EXPECT_NEAR(c.neg_c1_log2e_64, -64.0f * 80.0f * 1.4426950f, 0.1f);
   for (float s : {-1e3f, -1.0f, -1e-20f, 0.0f, 1e-20f, 0.5f, 1.0f, 40.0f, 1e3f}) {
     EXPECT_TRUE(std::isfinite(qc::reaching_law(c, s))) << s;
     EXPECT_TRUE(std::isfinite(qc::reaching_law(qc::reaching_law_coeffs(qc::ReachingLawParams<float>{}), s))) << s;

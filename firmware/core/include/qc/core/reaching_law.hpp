@@ -22,7 +22,7 @@ template <class T> struct ReachingLawParams {
 template <class T> struct ReachingLawCoeffs {
   T two_k1, two_k2;
   T alpha_64, beta_64;          // 64 alpha, 64 beta: |s|^alpha = exp2_64ths(64 alpha log2|s|)
-  T c1_log2e_64, c2_log2e_64;   // 64 c log2(e): exp(-c D) = exp2_64ths(-64 c log2(e) D)
+  T neg_c1_log2e_64, neg_c2_log2e_64;  // -64 c log2(e): exp(-c D) = exp2_64ths(-64 c log2(e) D), stored negated
   T delta_max;                  // 126 / max(c1, c2) log2(e)
   T inv_width;           // 1/boundary_layer (0: sgn)
 };
@@ -35,8 +35,8 @@ template <class T> ReachingLawCoeffs<T> reaching_law_coeffs(const ReachingLawPar
   c.alpha_64 = T(64) * clamp(p.alpha, T(0), T(2));
   c.beta_64 = T(64) * clamp(p.beta, T(0), T(2));
   const T c1_log2e = clamp(p.c1, T(0), T(80)) * log2e, c2_log2e = clamp(p.c2, T(0), T(80)) * log2e;
-  c.c1_log2e_64 = T(64) * c1_log2e;
-  c.c2_log2e_64 = T(64) * c2_log2e;
+  c.neg_c1_log2e_64 = -(T(64) * c1_log2e);
+  c.neg_c2_log2e_64 = -(T(64) * c2_log2e);
   const T c_max = c1_log2e > c2_log2e ? c1_log2e : c2_log2e;
   c.delta_max = c_max > T(0) ? T(126) / c_max : T(1e30);
   c.inv_width = inverse_or_zero(p.boundary_layer);
@@ -58,7 +58,7 @@ template <class T> QC_ALWAYS_INLINE Fraction<T> reaching_law_fraction(const Reac
   const T delta = d < c.delta_max ? d : c.delta_max;  // NaN -> delta_max
   const T l = log2_abs(abs_s);                           // [-60, 60]
   const T a = m::exp2_64ths(c.alpha_64 * l), b = m::exp2_64ths(c.beta_64 * l);
-  const T e1 = m::exp2_64ths(-c.c1_log2e_64 * delta), e2 = m::exp2_64ths(-c.c2_log2e_64 * delta);
+  const T e1 = m::exp2_64ths(c.neg_c1_log2e_64 * delta), e2 = m::exp2_64ths(c.neg_c2_log2e_64 * delta);
   // sat_inv(s, inv_width), written out so sgn (Remark 3's boundary layer off, as in both
   // parameter sets) is the fall-through path: same operations, same value.
   const T sw = QC_UNLIKELY(c.inv_width > T(0)) ? clamp(s * c.inv_width, T(-1), T(1)) : sgn(s);
