@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "qc/core/compiler.hpp"
+#include "qc/core/finite.hpp"
 #include "qc/core/types.hpp"
 
 namespace qc {
@@ -113,7 +114,7 @@ void command_filter_step2(const CommandFilterCoeffs<T>& c, CommandFilterState<T>
   T xa1, xa2, xb1, xb2;
   detail::command_filter_advance(c, sa, ra, xa1, xa2);
   detail::command_filter_advance(c, sb, rb, xb1, xb2);
-  if (QC_UNLIKELY(!std::isfinite((xa1 + xa2) + (xb1 + xb2)))) {
+  if (QC_UNLIKELY(!finite_bits((xa1 + xa2) + (xb1 + xb2)))) {  // on the bits (finite.hpp)
     xa1 = std::isfinite(xa1) ? xa1 : ra;
     xa2 = std::isfinite(xa2) ? xa2 : T(0);
     xb1 = std::isfinite(xb1) ? xb1 : rb;

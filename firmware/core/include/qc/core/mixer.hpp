@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "qc/core/compiler.hpp"
+#include "qc/core/finite.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/model.hpp"
 #include "qc/core/types.hpp"
@@ -62,7 +63,7 @@ QC_ALWAYS_INLINE void mix(const MixerCoeffs<T>& c, const Vec4<T>& u_cmd, MixerOu
   // Non-finite commands as 0. A finite sum means every element is finite (NaN and Inf
   // propagate): one check on the common path, the per-element one only when it fails.
   T u0 = u_cmd(0), u1 = u_cmd(1), u2 = u_cmd(2), u3 = u_cmd(3);
-  if (QC_UNLIKELY(!std::isfinite((u0 + u1) + (u2 + u3)))) {
+  if (QC_UNLIKELY(!finite_bits((u0 + u1) + (u2 + u3)))) {  // on the bits (finite.hpp)
     u0 = std::isfinite(u0) ? u0 : T(0);
     u1 = std::isfinite(u1) ? u1 : T(0);
     u2 = std::isfinite(u2) ? u2 : T(0);
