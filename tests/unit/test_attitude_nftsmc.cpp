@@ -72,3 +72,35 @@ TEST(AttitudeNftsmc, OutputLimitFlagged) {
   EXPECT_TRUE(out.limited);  // 1/(lambda gamma) * floor^(-0.1) * R(0.5) > 1e4
   EXPECT_DOUBLE_EQ(std::fabs(out.u(0)), kPaper.output_limit);
 }
+
+// The three-channel law (with its fast path for |U| inside the bound) gives each channel's
+// clamped law, bit for bit, and sets `limited` only for a channel the bound clipped: not for a
+// non-finite U (0) nor for one inside the bound.
+TEST(AttitudeNftsmc, ChannelsAreTheClampedChannelLawLimitedOnlyWhenClipped) {
+  const qc::AttitudeNftsmcParams<float> p{};
+  const qc::AttitudeNftsmcCoeffs<float> c = qc::attitude_nftsmc_coeffs(p);
+  const float nan = std::nanf("");
+  struct Case {
+    Vec3<float> angle, rate, d_hat;
+    bool limited;
+  };
+  const Case cases[] = {
+      {Vec3<float>(1e-6f, -2e-6f, 0), Vec3<float>(0.5f, -0.2f, 0.1f), kZf, false},  // inside the bound
+      {Vec3<float>(1e-6f, -2e-6f, 0), Vec3<float>(0.5f, -0.2f, 0.1f), Vec3<float>(0, nan, 0), false},  // U2 NaN
+      {Vec3<float>(0.5f, 1e-6f, 0), Vec3<float>(0, 0.5f, 0.1f), kZf, true},  // U1 clipped
+      {Vec3<float>(0, 0, -0.5f), Vec3<float>(0.5f, 0.5f, 0), Vec3<float>(nan, 0, 0), true},  // U3 clipped
+  };
+  for (const Case& k : cases) {
+    qc::AttitudeReference<float> ref;
+    const Vec3<float> drift(0.1f, -0.2f, 0.05f);
+    const auto out = qc::attitude_nftsmc(c, k.angle, k.rate, ref, drift, k.d_hat);
+    EXPECT_EQ(out.limited, k.limited);
+    for (int i = 0; i < 3; ++i) {
+      const float edot = k.rate(i);
+      const float want = qc::attitude_control_channel(c, i, out.s(i), edot, qc::attitude_edot_power(edot, c.gamma_minus_1_64),
+                                                      drift(i), 0.0f, k.d_hat(i));
+      EXPECT_EQ(out.u(i), want) << i;
+      EXPECT_TRUE(std::fabs(out.u(i)) <= p.output_limit) << i;
+    }
+  }
+}

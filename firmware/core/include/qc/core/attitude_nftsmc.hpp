@@ -81,13 +81,18 @@ template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
 // |edot|^(1-gamma) -> 1/max(edot_pow, edot_floor^(gamma-1)). R = num/den (Eq.(12)) and the
 // gain share one division.
 template <class T>
-QC_ALWAYS_INLINE T attitude_control_channel(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow,
-                                            T drift, T ref_acc, T d_hat) {
+QC_ALWAYS_INLINE T attitude_control_unclamped(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow,
+                                              T drift, T ref_acc, T d_hat) {
   const T s_b = clamp(s, -c.s_limit, c.s_limit);
   const Fraction<T> r = reaching_law_fraction(c.reach, s_b);
   const T gain_den = r.den * std::max(edot_pow, c.floor_pow);
-  const T u = (r.num - edot * r.den) * c.inv_lambda_gamma(i) / gain_den - drift + ref_acc - c.rho(i) * s_b - d_hat;
-  return finite_clamp(u, c.output_limit);
+  return (r.num - edot * r.den) * c.inv_lambda_gamma(i) / gain_den - drift + ref_acc - c.rho(i) * s_b - d_hat;
+}
+// The same, with |U| bounded by output_limit (NaN/Inf -> 0).
+template <class T>
+QC_ALWAYS_INLINE T attitude_control_channel(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow,
+                                            T drift, T ref_acc, T d_hat) {
+  return finite_clamp(attitude_control_unclamped(c, i, s, edot, edot_pow, drift, ref_acc, d_hat), c.output_limit);
 }
 
 // The same channel from the parameters (one lambda, rho): the form the unit tests check.
@@ -117,8 +122,15 @@ void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, con
     const T edot_pow = attitude_edot_power(edot, c.gamma_minus_1_64);
     out.edot(i) = edot;
     out.s(i) = attitude_sliding_surface_from_power(e, edot, c.lambda(i), edot_pow);
-    out.u(i) = attitude_control_channel(c, i, out.s(i), edot, edot_pow, drift(i), ref.acc(i), d_hat(i));
-    limited |= !(std::fabs(out.u(i)) < c.output_limit);
+    const T u = attitude_control_unclamped(c, i, out.s(i), edot, edot_pow, drift(i), ref.acc(i), d_hat(i));
+    // |u| < output_limit (u itself, not limited) by one compare on the fall-through path: the
+    // same values as finite_clamp and the test below (NaN fails it).
+    if (QC_LIKELY(std::fabs(u) < c.output_limit)) {
+      out.u(i) = u;
+    } else {
+      out.u(i) = finite_clamp(u, c.output_limit);
+      limited |= !(std::fabs(out.u(i)) < c.output_limit);
+    }
   }
   out.limited = limited;
 }
