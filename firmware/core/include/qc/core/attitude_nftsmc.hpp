@@ -115,7 +115,7 @@ void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, con
                      AttitudeLawOutput<T>& QC_RESTRICT out) {
   // The errors first, so the channel loop has no yaw-only branch (the wrap) inside.
   for (int i = 0; i < 3; ++i) out.e(i) = attitude_angle_error<T>(angle, ref.angle, i);
-  bool limited = false;  // a local, or'ed without a branch, stored once
+  out.limited = false;  // or'ed without a branch on the clipping path only
   for (int i = 0; i < 3; ++i) {
     const T e = out.e(i);
     const T edot = rate(i) - ref.rate(i);
@@ -129,10 +129,9 @@ void attitude_nftsmc(const AttitudeNftsmcCoeffs<T>& c, const Vec3<T>& angle, con
       out.u(i) = u;
     } else {
       out.u(i) = finite_clamp(u, c.output_limit);
-      limited |= !(std::fabs(out.u(i)) < c.output_limit);
+      out.limited |= !(std::fabs(out.u(i)) < c.output_limit);
     }
   }
-  out.limited = limited;
 }
 
 template <class T>
