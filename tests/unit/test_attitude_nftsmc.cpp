@@ -104,3 +104,17 @@ TEST(AttitudeNftsmc, ChannelsAreTheClampedChannelLawLimitedOnlyWhenClipped) {
     }
   }
 }
+
+// attitude_s_bound is clamp(s, -limit, limit) bit for bit, NaN passing through (the law's s bound).
+TEST(AttitudeNftsmc, SBoundIsTheSymmetricClamp) {
+  const float inf = INFINITY;
+  for (float limit : {0.0f, 1.0f, 1e3f}) {
+    for (float s : {-inf, -2e3f, -1e3f, -999.9f, -1.0f, -0.0f, 0.0f, 0.5f, 1.0f, 1e3f, 1000.1f, 5e9f, inf}) {
+      const float want = qc::clamp(s, -limit, limit), got = qc::attitude_s_bound(s, limit);
+      EXPECT_EQ(std::signbit(got), std::signbit(want)) << s << " " << limit;
+      EXPECT_EQ(got, want) << s << " " << limit;
+    }
+    EXPECT_TRUE(std::isnan(qc::attitude_s_bound(std::nanf(""), limit)));
+  }
+  EXPECT_EQ(qc::attitude_s_bound(-3.0, 2.0), -2.0);
+}

@@ -75,6 +75,13 @@ template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
                                              attitude_edot_power(edot, T(64) * attitude_gamma_minus_1(gamma)));
 }
 
+// clamp(s, -limit, limit) (NaN passes), by one compare of |s| on the common path: no register
+// holds -limit across the channel loop.
+template <class T> QC_ALWAYS_INLINE T attitude_s_bound(T s, T limit) {
+  if (QC_LIKELY(!(std::fabs(s) > limit))) return s;
+  return s < T(0) ? -limit : limit;
+}
+
 // Eq.(13)-(15), channel i:
 //   U = [R(s) - edot] |edot|^(1-gamma) / (lambda gamma) - f(X2) + xi_ddot_d - rho s - d_hat
 // with |edot| floored at edot_floor inside |edot|^(1-gamma) (the only singular factor), i.e.
@@ -83,7 +90,7 @@ template <class T> T attitude_sliding_surface(T e, T edot, T lambda, T gamma) {
 template <class T>
 QC_ALWAYS_INLINE T attitude_control_unclamped(const AttitudeNftsmcCoeffs<T>& c, int i, T s, T edot, T edot_pow,
                                               T drift, T ref_acc, T d_hat) {
-  const T s_b = clamp(s, -c.s_limit, c.s_limit);
+  const T s_b = attitude_s_bound(s, c.s_limit);
   const Fraction<T> r = reaching_law_fraction(c.reach, s_b);
   const T gain_den = r.den * std::max(edot_pow, c.floor_pow);
   return (r.num - edot * r.den) * c.inv_lambda_gamma(i) / gain_den - drift + ref_acc - c.rho(i) * s_b - d_hat;
