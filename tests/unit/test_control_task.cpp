@@ -484,3 +484,31 @@ TEST(ControlTask, NextOuterTickFollowsThePhaseThroughTheWrap) {
     }
   }
 }
+
+// The float task's loss-of-control tests on the bits (above_threshold) keep the float compares'
+// meaning for any limit: a NaN tilt limit is never exceeded, a NaN rate limit always (the rate
+// test is !(|rate| <= limit)), a negative one always, 0 only by a non-zero value. The double
+// task still compares floats: both must declare loss of control on the same tick.
+TEST(ControlTask, LossOfControlLimitsKeepTheirMeaningOnTheBits) {
+  struct Case {
+    float tilt, rate;
+    bool declared;
+  };
+  for (const Case c : {Case{NAN, 25.0f, false}, Case{-1.0f, 25.0f, true}, Case{0.0f, 25.0f, false},
+                       Case{1.2f, NAN, true}, Case{1.2f, -1.0f, true}, Case{1.2f, 0.0f, false}}) {
+    qc::app::TaskConfig cfg = Fixture::make_cfg();
+    cfg.loc_tilt_rad = c.tilt;
+    cfg.loc_rate_rad_s = c.rate;
+    ScriptedHal hf, hd;  // zero angles and rates
+    qc::app::ControlTask<float> tf(hf, qc::flight_params<float>(), cfg);
+    qc::app::ControlTask<double> td(hd, qc::flight_params<double>(), cfg);
+    tf.arm();
+    td.arm();
+    for (int k = 0; k < 2 * int(cfg.loc_ticks); ++k) {
+      tf.tick();
+      td.tick();
+    }
+    EXPECT_EQ(tf.stats().loss_of_control_tick != 0, c.declared) << c.tilt << " " << c.rate;
+    EXPECT_EQ(tf.stats().loss_of_control_tick, td.stats().loss_of_control_tick) << c.tilt << " " << c.rate;
+  }
+}

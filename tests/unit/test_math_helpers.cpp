@@ -7,7 +7,9 @@
 #include <cstring>
 #include <iterator>
 #include <random>
+#include <vector>
 
+#include "qc/core/finite.hpp"
 #include "qc/core/math.hpp"
 #include "qc/core/types.hpp"
 #include "qc/core/trajectory.hpp"
@@ -185,5 +187,30 @@ TEST(Trajectory, IntoARecordWritesEveryField) {
     EXPECT_EQ(r.yaw_acc, 0.0f);
     const qc::Reference<float> v = qc::trajectory_at_phase(p, 0.3f, 2.0f);
     EXPECT_EQ(std::memcmp(&v, &r, sizeof r), 0);
+  }
+}
+
+// above_bits(x, above_threshold(limit)) is |x| > limit for every finite x and any limit (also
+// -0, negative, denormal, FLT_MAX, infinite, NaN): the loss-of-control test on the bits.
+TEST(AboveBits, IsTheMagnitudeCompareForFiniteValues) {
+  const float lim[] = {0.0f, -0.0f, 1e-40f, 1.2f, 25.0f, -1.0f, -1e-40f, 3.4e38f, INFINITY, -INFINITY, NAN};
+  std::mt19937 rng(7);
+  std::vector<float> xs = {0.0f, -0.0f, 1e-45f, -1e-45f, 3.4028235e38f, -3.4028235e38f};
+  for (float l : lim) {
+    if (!std::isfinite(l)) continue;
+    for (float x : {l, std::nextafter(l, 0.0f), std::nextafter(l, INFINITY), std::nextafter(l, -INFINITY)}) {
+      xs.push_back(x);
+      xs.push_back(-x);
+    }
+  }
+  for (int k = 0; k < 20000; ++k) {
+    std::uint32_t b = std::uint32_t(rng());
+    float x;
+    std::memcpy(&x, &b, sizeof x);
+    if (std::isfinite(x)) xs.push_back(x);
+  }
+  for (float l : lim) {
+    const std::uint32_t thr = qc::above_threshold(l);
+    for (float x : xs) ASSERT_EQ(qc::above_bits(x, thr), std::fabs(x) > l) << x << " vs " << l;
   }
 }

@@ -1,6 +1,7 @@
 #include "qc/app/control_task.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 namespace qc::app {
 
@@ -20,6 +21,9 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
       phase_clock_(phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz))),
       att_filter_(attitude_filter_coeffs(AttitudeFilterParams<T>{}, dt_, cfg.outer_divider)),
       ctrl_(params, T(cfg.inner_rate_hz), T(cfg.inner_rate_hz) / T(cfg.outer_divider)) {
+  loc_tilt_above_ = above_threshold(cfg.loc_tilt_rad);
+  // !(|rate| <= limit): a NaN limit is beyond for every rate
+  loc_rate_above_ = std::isnan(cfg.loc_rate_rad_s) ? 0u : above_threshold(cfg.loc_rate_rad_s);
   prepare_outer_reference(0);  // tick 0 is an outer-loop tick
 }
 
@@ -112,10 +116,19 @@ template <class T> void ControlTask<T>::update_estimate() {
 
 // Loss of control: tilt or Euler rate beyond the limits for loc_ticks consecutive ticks.
 template <class T> QC_ALWAYS_INLINE bool ControlTask<T>::loss_of_control() {  // inlined into tick()
-  // | not ||: the three tests are evaluated anyway on the common (in-limits) tick, without branches.
-  const int tilt0 = std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad), tilt1 = std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad);
-  const int rate = !(x_.euler_rate.cwiseAbs().maxCoeff() <= T(cfg_.loc_rate_rad_s));
-  const bool beyond = (tilt0 | tilt1 | rate) != 0;
+  // | not ||: the tests are evaluated anyway on the common (in-limits) tick, without branches.
+  bool beyond;
+  if constexpr (std::is_same_v<T, float>) {  // the angles and rates are finite (update_estimate)
+    const Vec3<T>& e = x_.euler;
+    const Vec3<T>& r = x_.euler_rate;
+    beyond = (int(above_bits(e(0), loc_tilt_above_)) | int(above_bits(e(1), loc_tilt_above_)) |
+              int(above_bits(r(0), loc_rate_above_)) | int(above_bits(r(1), loc_rate_above_)) |
+              int(above_bits(r(2), loc_rate_above_))) != 0;
+  } else {
+    const int tilt0 = std::fabs(x_.euler(0)) > T(cfg_.loc_tilt_rad), tilt1 = std::fabs(x_.euler(1)) > T(cfg_.loc_tilt_rad);
+    const int rate = !(x_.euler_rate.cwiseAbs().maxCoeff() <= T(cfg_.loc_rate_rad_s));
+    beyond = (tilt0 | tilt1 | rate) != 0;
+  }
   loc_count_ = beyond ? loc_count_ + 1 : 0;
   return loc_count_ >= cfg_.loc_ticks;
 }

@@ -9,6 +9,7 @@
 #include "qc/core/attitude_filter.hpp"
 #include "qc/core/controller.hpp"
 #include "qc/core/estimator.hpp"
+#include "qc/core/finite.hpp"
 #include "qc/hal/hal.hpp"
 
 namespace qc::app {
@@ -119,6 +120,8 @@ template <class T> class ControlTask {
   T descend_yaw_ = T(0), descend_u4_ = T(0);
   Vec3<T> offset_ = zero3<T>();
   std::uint32_t frozen_count_ = 0, loc_count_ = 0;
+  // loss_of_control's limits as above_threshold (finite.hpp; float only): |x| > limit on the bits.
+  std::uint32_t loc_tilt_above_ = 0, loc_rate_above_ = 0;
   float last_gyro_[3] = {0, 0, 0};
   bool have_last_gyro_ = false;
   TaskStats stats_{};

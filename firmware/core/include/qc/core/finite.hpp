@@ -19,4 +19,21 @@ template <> inline bool finite_bits<float>(float x) {
 // x if finite, else 0.
 template <class T> inline T finite_or_zero(T x) { return finite_bits(x) ? x : T(0); }
 
+// |x| > limit for a finite x as one integer compare on the bits: with the sign shifted out, the
+// magnitudes of finite floats order as their bits, so |x| > limit iff (bits(x) << 1) >=
+// above_threshold(limit), the least such value (a NaN limit: none, UINT32_MAX; a negative one:
+// every x, 0). Only the threshold is built from the limit, once.
+inline std::uint32_t above_threshold(float limit) {
+  std::uint32_t b;
+  std::memcpy(&b, &limit, sizeof b);
+  if (std::isnan(limit)) return 0xffffffffu;
+  if (limit < 0.0f) return 0u;
+  return (b << 1) + 1u;  // -0 as +0; +Inf: (0xff000000 + 1), above every finite x
+}
+inline bool above_bits(float x, std::uint32_t threshold) {
+  std::uint32_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return (b << 1) >= threshold;
+}
+
 }  // namespace qc
