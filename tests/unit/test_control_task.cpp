@@ -512,3 +512,37 @@ TEST(ControlTask, LossOfControlLimitsKeepTheirMeaningOnTheBits) {
     EXPECT_EQ(tf.stats().loss_of_control_tick, td.stats().loss_of_control_tick) << c.tilt << " " << c.rate;
   }
 }
+
+// Leaving Descend (to Failsafe on a tick, or by disarm between ticks) restores the mission
+// reference at once (the trajectory at that tick), not at the next outer-loop or telemetry tick.
+TEST(ControlTask, LeavingDescendRestoresTheMissionReference) {
+  const qc::Params<float> params = qc::flight_params<float>();
+  for (const bool by_disarm : {false, true}) {
+    qc::app::TaskConfig cfg = Fixture::make_cfg();
+    cfg.failsafe.descend_max_ticks = 5;  // the transition on no outer-loop tick
+    cfg.telemetry_divider = 1000;        // telemetry only on tick 1
+    const qc::PhaseClock clock = qc::phase_clock(double(params.trajectory.omega), 1.0 / double(cfg.inner_rate_hz));
+    const float dt = 1.0f / cfg.inner_rate_hz;
+    ScriptedHal hal;
+    hal.pose = ScriptedHal::Feed::Silent;  // Descend after the hold time
+    qc::app::ControlTask<float> task(hal, params, cfg);
+    task.arm();
+    std::uint32_t at = 0;  // the tick whose trajectory the restored reference is
+    for (int k = 0; k < 200 && at == 0; ++k) {
+      const bool descending = task.mode() == qc::app::FlightMode::Descend;
+      if (by_disarm && descending && task.stats().ticks % 4 == 2) {
+        task.disarm();  // between ticks: the next tick's trajectory
+        at = task.stats().ticks;
+      } else {
+        task.tick();
+        if (descending && task.mode() != qc::app::FlightMode::Descend) at = task.stats().ticks - 1;
+      }
+    }
+    ASSERT_NE(at, 0u) << by_disarm;
+    ASSERT_NE(at % 4, 0u) << by_disarm;  // no outer-loop tick
+    qc::Reference<float> want;
+    qc::trajectory_at_phase(params.trajectory, qc::phase_at<float>(clock, at), float(at) * dt, want);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(task.reference().pos(i), want.pos(i)) << by_disarm << " " << i;
+    EXPECT_EQ(task.reference().yaw, want.yaw) << by_disarm;
+  }
+}

@@ -34,6 +34,19 @@ template <class T> void ControlTask<T>::prepare_outer_reference(std::uint32_t ti
   r.pos += offset_;
 }
 
+// The mission reference (trajectory plus offset) at this tick into *ref_.
+template <class T> void ControlTask<T>::mission_reference_at_tick() {
+  trajectory_at_tick(stats_.ticks, *ref_);
+  ref_->pos += offset_;
+}
+
+// Between ticks: a disarm in Descend leaves the Descend reference, so the mission's is restored
+// (tick() restores it when it leaves Descend itself).
+template <class T> void ControlTask<T>::disarm() {
+  if (fs_.mode == FlightMode::Descend) mission_reference_at_tick();
+  fs_ = FailsafeState{};
+}
+
 // Between ticks (the SIL's fault injection): the next outer-loop tick's reference is prepared
 // again with the new offset.
 template <class T> void ControlTask<T>::set_position_offset(const Vec3<T>& offset) {
@@ -146,6 +159,8 @@ template <class T> void ControlTask<T>::tick() {
   const FlightMode mode = next_mode(cfg_.failsafe, fs_, h);
   if (mode != before && (mode == FlightMode::Descend || mode == FlightMode::Failsafe) && stats_.failsafe_tick == 0)
     stats_.failsafe_tick = stats_.ticks;
+  // Leaving Descend (Failsafe: the controller still runs, motors off): the mission reference again.
+  if (QC_UNLIKELY(before == FlightMode::Descend) && mode != FlightMode::Descend) mission_reference_at_tick();
   if (mode == FlightMode::Descend && before != FlightMode::Descend) {
     // Hold yaw; thrust ratio*g less the last vertical disturbance estimate, within [0.5g, 1g].
     const T g = ctrl_.params().airframe.gravity;
@@ -158,7 +173,6 @@ template <class T> void ControlTask<T>::tick() {
   if (mode == FlightMode::Descend) {  // level, yaw held, fixed thrust; the position loop is off
     *ref_ = Reference<T>{};
     ref_->yaw = descend_yaw_;
-    ref_is_mission_ = false;
     ctrl_.command_level(descend_u4_);
   } else {
     const bool outer_tick = outer_phase_ == 0;  // stats_.ticks % outer_divider == 0
@@ -167,12 +181,9 @@ template <class T> void ControlTask<T>::tick() {
     // trajectory here keeps constant (TrajectoryParams::yaw), so holding them is exact.
     if (outer_tick) {  // prepared on the tick before
       ref_ = other_reference();
-      ref_is_mission_ = true;
       ctrl_.outer_step(x_, *ref_, trig_);  // trig_ = euler_trig(x_.euler): Eq.(39) reuses its psi terms
-    } else if (telemetry_tick || !ref_is_mission_) {
-      trajectory_at_tick(stats_.ticks, *ref_);
-      ref_->pos += offset_;
-      ref_is_mission_ = true;
+    } else if (telemetry_tick) {
+      mission_reference_at_tick();
     }
   }
   const InnerOutput<T>& in = ctrl_.inner_step(x_, *ref_, trig_);

@@ -80,7 +80,7 @@ template <class T> class ControlTask {
   void arm() {
     if (fs_.mode == FlightMode::Disarmed) fs_ = FailsafeState{FlightMode::Armed, 0};
   }
-  void disarm() { fs_ = FailsafeState{}; }
+  void disarm();
   void tick();
   // Setpoint offset added to the mission reference (a ground-station nudge; SIL fault injection).
   void set_position_offset(const Vec3<T>& offset);
@@ -96,6 +96,7 @@ template <class T> class ControlTask {
  private:
   void update_estimate();
   void trajectory_at_tick(std::uint32_t tick, Reference<T>& r) const;
+  void mission_reference_at_tick();
   void prepare_outer_reference(std::uint32_t tick);
   Reference<T>* other_reference() { return ref_ == &refs_[0] ? &refs_[1] : &refs_[0]; }
   bool loss_of_control();
@@ -115,7 +116,6 @@ template <class T> class ControlTask {
   // outer-loop tick, the longest, only switches records.
   Reference<T> refs_[2]{};
   Reference<T>* ref_ = &refs_[0];
-  bool ref_is_mission_ = false;  // the reference is the trajectory (not the Descend reference)
   FailsafeState fs_{};
   T descend_yaw_ = T(0), descend_u4_ = T(0);
   Vec3<T> offset_ = zero3<T>();
