@@ -69,6 +69,34 @@ TEST(AbsPower, Exp2InRangeIsBitIdenticalToTheClampedForm) {
   }
 }
 
+// fractional_power3 (one block for three elements, log2_abs's floor on the bits) is
+// fractional_power element for element, bit for bit, over a sweep of all float bit patterns
+// (both signs, 0, denormals, the 2^-60 floor's neighbours, Inf, NaN), in range and clamped.
+TEST(AbsPower, FractionalPower3IsThreeFractionalPowersBitForBit) {
+  auto from = [](std::uint32_t u) { float x; std::memcpy(&x, &u, sizeof x); return x; };
+  auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  int bad = 0;
+  for (float r : {2.0f / 3.0f, -0.984375f, 0.5f, 1.5f, -2.0f, 9.5f}) {
+    const auto p = qc::abs_power(r);
+    auto check = [&](float x0, float x1, float x2) {
+      float y[3];
+      qc::fractional_power3(p, x0, x1, x2, y[0], y[1], y[2]);
+      const float x[3] = {x0, x1, x2};
+      for (int k = 0; k < 3; ++k) {
+        const float want = qc::fractional_power(p, x[k]);
+        if (!same(y[k], want) && ++bad <= 10) ADD_FAILURE() << "r " << r << " x " << x[k] << " lane " << k;
+      }
+    };
+    for (std::uint64_t u = 0; u < (1ull << 32); u += 65521) {
+      check(from(std::uint32_t(u)), from(std::uint32_t(u) ^ 0x80000000u), from(std::uint32_t(u * 7u + 1u)));
+    }
+    for (std::uint32_t d = 0; d < 512; ++d) {  // around 2^-60 (0x21800000) and Inf/NaN
+      check(from(0x21800000u - 256u + d), from(0xA1800000u - 256u + d), from(0x7F800000u - 256u + d));
+    }
+  }
+  EXPECT_EQ(bad, 0);
+}
+
 // The controller averages the applied thrust over an outer period as v_sum * inverse_pow2(n)
 // when n is a power of two: bit for bit v_sum / n (also where the quotient is denormal).
 TEST(InversePow2, MultiplicationIsTheDivisionBitForBit) {

@@ -2,6 +2,7 @@
 // float->int conversions). Each has a stated domain and an accuracy bound tested in
 // tests/unit/test_fast_math.cpp:
 //   fast_log2(x)          x > 0 normal         abs error <= 2e-7 + 6e-8 |log2 x| (result rounding)
+//   fast_log2_abs_floored(x)  fast_log2(max(|x|, 2^-60)), bit for bit (NaN: the floor)
 //   fast_exp2_in_range(y) y in [-126, 127]     rel error <= 3e-7 (no clamp: callers bound y)
 //   fast_exp2_64ths(z)    2^(z/64), z/64 in [-126, 127]: the same
 //   fast_exp2(y)          any y                the same, y clamped to [-126, 127] first
@@ -112,13 +113,23 @@ constexpr float kRoundMagic = 12582912.0f;  // 1.5 * 2^23: x + magic rounds x to
 // the centre of m's 64th, so v = (m - c)/c has |v| <= 1/129 (m - c is exact) and
 // log2 m = log2 c + log2(1 + v). The series of log2(1 + v) to v^3 leaves v^4/(4 ln2) < 2e-9.
 // No division, no branch. For x > 0 normal (callers pass |x| floored: see qc::log2_abs).
-QC_ALWAYS_INLINE float fast_log2(float x) {
-  const std::uint32_t u = detail::bits(x);
+QC_ALWAYS_INLINE float fast_log2_bits(std::uint32_t u) {  // fast_log2 of the float with bits u
   const detail::Log2Entry& t = detail::kLog2Table.e[(u >> 17) & 63u];
   const float m = detail::from_bits((u & 0x007FFFFFu) | 0x3F800000u);
   const float v = (m - t.c) * t.inv_c;
   const float log2_1pv = v * (1.44269504f + v * (-0.721347520f + v * 0.480898347f));
   return float(int(u >> 23) - 127) + (t.log2_c + log2_1pv);  // one rounding at |result|
+}
+QC_ALWAYS_INLINE float fast_log2(float x) { return fast_log2_bits(detail::bits(x)); }
+
+// fast_log2(max(|x|, 2^-60)), with 0, denormals and NaN at the floor too (qc::log2_abs's
+// float), the floor tested on |x|'s bits: |x| >= 2^-60 (and not NaN) iff they lie in
+// [0x21800000 (2^-60), 0x7F800000 (Inf)], one unsigned compare (no FP compare; GCC takes the
+// floor by a branch to the constant -60).
+QC_ALWAYS_INLINE float fast_log2_abs_floored(float x) {
+  constexpr std::uint32_t kFloor = 0x21800000u;  // 2^-60
+  const std::uint32_t u = detail::bits(x) & 0x7FFFFFFFu;
+  return fast_log2_bits(u - kFloor <= 0x7F800000u - kFloor ? u : kFloor);
 }
 
 // 2^y = 2^e 2^(i/64) 2^(r/64): z = 64 y (exact), n = round(z) by the magic-number addition (no

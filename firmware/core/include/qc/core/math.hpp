@@ -113,6 +113,30 @@ template <class T> inline T fractional_power(const AbsPower<T>& p, T a) {
   return p.exp2_in_range ? m::exp2_in_range(p.r * log2_abs(a)) : m::exp2(p.r * log2_abs(a));  // clamped: any r
 }
 
+// fractional_power of three elements, element for element the same. float: one straight-line
+// block (three log2, the exponent kind tested once, three exp2), so the kernels' constants and
+// table base load once and the 2^-60 floor is a select on the bits (no FP compare, no branch).
+template <class T> inline void fractional_power3(const AbsPower<T>& p, T x0, T x1, T x2, T& y0, T& y1, T& y2) {
+  y0 = fractional_power(p, x0);
+  y1 = fractional_power(p, x1);
+  y2 = fractional_power(p, x2);
+}
+#if QC_FAST_MATH
+QC_ALWAYS_INLINE void fractional_power3(const AbsPower<float>& p, float x0, float x1, float x2, float& y0, float& y1,
+                                        float& y2) {
+  float e0 = p.r * fast::fast_log2_abs_floored(x0), e1 = p.r * fast::fast_log2_abs_floored(x1),
+        e2 = p.r * fast::fast_log2_abs_floored(x2);
+  if (!p.exp2_in_range) {  // fast_exp2's clamp
+    e0 = e0 < -126.0f ? -126.0f : (e0 > 127.0f ? 127.0f : e0);
+    e1 = e1 < -126.0f ? -126.0f : (e1 > 127.0f ? 127.0f : e1);
+    e2 = e2 < -126.0f ? -126.0f : (e2 > 127.0f ? 127.0f : e2);
+  }
+  y0 = fast::fast_exp2_in_range(e0);
+  y1 = fast::fast_exp2_in_range(e1);
+  y2 = fast::fast_exp2_in_range(e2);
+}
+#endif
+
 template <class T> inline T eval(const AbsPower<T>& p, T x) {
   const T a = std::fabs(x);
   switch (p.whole) {
@@ -132,22 +156,27 @@ template <class T> inline T eval(const AbsPower<T>& p, T x) {
 // eval for each element of a 3-vector, the exponent dispatched once for all three (a switch
 // per element costs a table branch each and reloads the log2/exp2 constants). Element for
 // element the same as eval(p, x(i)).
-template <int N, class V> inline V whole_power3(const V& x) {
-  return V(whole_power<N>(std::fabs(x(0))), whole_power<N>(std::fabs(x(1))), whole_power<N>(std::fabs(x(2))));
+template <int N, class T> QC_ALWAYS_INLINE void whole_power3(T x0, T x1, T x2, T& y0, T& y1, T& y2) {
+  y0 = whole_power<N>(std::fabs(x0));
+  y1 = whole_power<N>(std::fabs(x1));
+  y2 = whole_power<N>(std::fabs(x2));
 }
+// Each case writes three scalars (not a vector per case, which GCC merges through the stack).
 template <class T, class V> QC_ALWAYS_INLINE V eval3(const AbsPower<T>& p, const V& x) {
+  T y0, y1, y2;
   switch (p.whole) {
-    case 0: return whole_power3<0>(x);
-    case 1: return whole_power3<1>(x);
-    case 2: return whole_power3<2>(x);
-    case 3: return whole_power3<3>(x);
-    case 4: return whole_power3<4>(x);
-    case 5: return whole_power3<5>(x);
-    case 6: return whole_power3<6>(x);
-    case 7: return whole_power3<7>(x);
-    case 8: return whole_power3<8>(x);
-    default: return V(fractional_power(p, x(0)), fractional_power(p, x(1)), fractional_power(p, x(2)));
+    case 0: whole_power3<0>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 1: whole_power3<1>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 2: whole_power3<2>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 3: whole_power3<3>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 4: whole_power3<4>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 5: whole_power3<5>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 6: whole_power3<6>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 7: whole_power3<7>(x(0), x(1), x(2), y0, y1, y2); break;
+    case 8: whole_power3<8>(x(0), x(1), x(2), y0, y1, y2); break;
+    default: fractional_power3(p, x(0), x(1), x(2), y0, y1, y2); break;
   }
+  return V(y0, y1, y2);
 }
 
 // 1/n for n a power of two (2^0 .. 2^31): exact, so x * inverse_pow2(n) is bit for bit x / n.
