@@ -78,7 +78,7 @@ TEST(FastMath, Atan2AllQuadrants) {
 }
 
 // fast_atan2_2 (Eq.(39)'s pair) is two fast_atan2 bit for bit: every quadrant, both swap
-// directions, zeros of either sign, (0, 0), Inf and NaN.
+// directions, zeros of either sign, (0, 0), Inf and NaN; fast_atan2_2_x_nonneg too where x is not < 0.
 TEST(FastMath, Atan2PairIsTwoAtan2BitForBit) {
   const float special[] = {0.0f, -0.0f, 1e-40f, -3.0f, 2.5f, INFINITY, -INFINITY, NAN};
   std::mt19937 rng(10);
@@ -89,6 +89,15 @@ TEST(FastMath, Atan2PairIsTwoAtan2BitForBit) {
     f::fast_atan2_2(y0, x0, y1, x1, a0, a1);
     const float r0 = f::fast_atan2(y0, x0), r1 = f::fast_atan2(y1, x1);
     EXPECT_TRUE(same(a0, r0) && same(a1, r1)) << y0 << " " << x0 << " " << y1 << " " << x1;
+    // fast_atan2_2_x_nonneg, for x0, x1 not < 0 (+-0, positive, NaN): the same bits.
+    const float n0 = std::signbit(x0) ? -x0 : x0, n1 = std::signbit(x1) ? -x1 : x1;
+    const float xs0[] = {x0, n0}, xs1[] = {x1, n1};
+    for (int k = 0; k < 2; ++k) {
+      if (xs0[k] < 0.0f || xs1[k] < 0.0f) continue;
+      f::fast_atan2_2_x_nonneg(y0, xs0[k], y1, xs1[k], a0, a1);
+      EXPECT_TRUE(same(a0, f::fast_atan2(y0, xs0[k])) && same(a1, f::fast_atan2(y1, xs1[k])))
+          << "x_nonneg " << y0 << " " << xs0[k] << " " << y1 << " " << xs1[k];
+    }
   };
   for (float y : special)
     for (float x : special) {

@@ -31,4 +31,6 @@ TEST(Params, EachOutOfRangeFieldIsNamed) {
   p = ok; p.position.p = 0.5;                          EXPECT_TRUE(named(p, "position.p"));
   p = ok; p.position.q = 0.5;                          EXPECT_TRUE(named(p, "exponent of epsdot"));
   p = ok; p.position.v_epsdot(2) = -5;                 EXPECT_TRUE(named(p, "v_epsdot"));
+  p = ok; p.thrust.uz_min = 0;                         EXPECT_TRUE(named(p, "thrust.uz_min"));
+  p = ok; p.thrust.uz_min = std::nan("");              EXPECT_TRUE(named(p, "thrust.uz_min"));
 }

@@ -9,6 +9,7 @@
 //   fast_pow(x, r)        x >= 0, |r log2 x| <= 126  rel error <= 2e-6 + 2e-7 |r log2 x|
 //   fast_exp(x)           x in [-87, 88]       rel error <= 3e-7 + 7e-8 |x| (clamped outside)
 //   fast_atan2(y, x)      any finite y, x      abs error <= 4e-7 rad
+//   fast_atan2_2_x_nonneg two fast_atan2, bit for bit, for x0, x1 not < 0
 //   fast_asin(x)          x in [-1, 1] (clamped)  abs error <= 1e-6 rad
 //   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 1e-7 (0 beyond: NaN, Inf, huge)
 //   fast_sincos3          three fast_sincos, bit for bit, branch-free
@@ -184,9 +185,10 @@ QC_ALWAYS_INLINE Atan2Reduced atan2_reduce(float ay, float ax) {
   const bool swap = ay > ax;
   return {swap ? ax / ay : ay / ax, swap};
 }
-QC_ALWAYS_INLINE float atan2_quadrant(float a, bool swap, float y, float x) {
+// XMayBeNegative = false: the x < 0 step is left out (callers whose x is never < 0: the same value).
+template <bool XMayBeNegative = true> QC_ALWAYS_INLINE float atan2_quadrant(float a, bool swap, float y, float x) {
   if (swap) a = 1.57079633f - a;
-  if (x < 0.0f) a = 3.14159265f - a;
+  if (XMayBeNegative && x < 0.0f) a = 3.14159265f - a;
   return y < 0.0f ? -a : a;
 }
 }  // namespace detail
@@ -201,12 +203,18 @@ inline float fast_atan2(float y, float x) {
 // Two fast_atan2 at once, bit for bit (Eq.(39) and the attitude filter need two each): the
 // same operations in one block, so the kernel's constants load once for both, and (0, 0) is a
 // select of 0 after the fact instead of an early return.
+// XMayBeNegative = false: for x0, x1 never < 0 (>= 0, -0 or NaN), without the x < 0 quadrant
+// step (the same values there: fast_atan2_2_x_nonneg).
+template <bool XMayBeNegative = true>
 QC_ALWAYS_INLINE void fast_atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1) {
   const float ay0 = std::fabs(y0), ax0 = std::fabs(x0), ay1 = std::fabs(y1), ax1 = std::fabs(x1);
   const detail::Atan2Reduced r0 = detail::atan2_reduce(ay0, ax0), r1 = detail::atan2_reduce(ay1, ax1);
   const float k0 = atan_kernel(r0.z), k1 = atan_kernel(r1.z);
-  a0 = !(ay0 > 0.0f) && !(ax0 > 0.0f) ? 0.0f : detail::atan2_quadrant(k0, r0.swap, y0, x0);
-  a1 = !(ay1 > 0.0f) && !(ax1 > 0.0f) ? 0.0f : detail::atan2_quadrant(k1, r1.swap, y1, x1);
+  a0 = !(ay0 > 0.0f) && !(ax0 > 0.0f) ? 0.0f : detail::atan2_quadrant<XMayBeNegative>(k0, r0.swap, y0, x0);
+  a1 = !(ay1 > 0.0f) && !(ax1 > 0.0f) ? 0.0f : detail::atan2_quadrant<XMayBeNegative>(k1, r1.swap, y1, x1);
+}
+QC_ALWAYS_INLINE void fast_atan2_2_x_nonneg(float y0, float x0, float y1, float x1, float& a0, float& a1) {
+  fast_atan2_2<false>(y0, x0, y1, x1, a0, a1);
 }
 
 inline float fast_atan(float z) { return fast_atan2(z, 1.0f); }

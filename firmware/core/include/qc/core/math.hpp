@@ -26,6 +26,9 @@ template <class T> inline void atan2_2(T y0, T x0, T y1, T x1, T& a0, T& a1) {  
   a0 = atan2(y0, x0);
   a1 = atan2(y1, x1);
 }
+template <class T> inline void atan2_2_x_nonneg(T y0, T x0, T y1, T x1, T& a0, T& a1) {  // x0, x1 not < 0
+  atan2_2(y0, x0, y1, x1, a0, a1);
+}
 // Any angle: libm's argument reduction is unbounded in time for large |a| (newlib's sinf takes
 // ~3.8k cycles beyond ~200 rad), so the angle is wrapped first; the fast kernel reduces its
 // argument itself in bounded time.
@@ -47,6 +50,9 @@ inline float exp2_64ths(float z) { return fast::fast_exp2_64ths(z); }
 inline float atan2(float y, float x) { return fast::fast_atan2(y, x); }
 inline void atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1) {
   fast::fast_atan2_2(y0, x0, y1, x1, a0, a1);
+}
+inline void atan2_2_x_nonneg(float y0, float x0, float y1, float x1, float& a0, float& a1) {
+  fast::fast_atan2_2_x_nonneg(y0, x0, y1, x1, a0, a1);
 }
 inline void sincos(float a, float& s, float& c) { fast::fast_sincos(a, s, c); }
 QC_ALWAYS_INLINE void sincos3(float a0, float a1, float a2, float& s0, float& c0, float& s1, float& c1, float& s2, float& c2) {

@@ -92,6 +92,7 @@ template <class T> const char* params_problem(const Params<T>& p) {
   if (!(a.reach.c2 >= T(0) && a.reach.c2 <= T(80))) return "attitude.reach.c2 outside [0, 80]";
   if (!(a.s_limit > T(0) && a.s_limit <= T(1e18))) return "attitude.s_limit outside (0, 1e18]";
   if (!(p.position.p >= T(1))) return "position.p must be >= 1";
+  if (!(p.thrust.uz_min > T(0))) return "thrust.uz_min must be > 0 (Eq.(39)'s atan2 takes uz >= uz_min as x >= 0)";
   if (!(position_exponent_epsdot(p.position) >= T(1)))
     return "position exponent of epsdot (q, or p/q) must be >= 1 (the guard needs it)";
   return nullptr;

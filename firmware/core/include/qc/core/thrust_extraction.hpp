@@ -76,8 +76,9 @@ QC_ALWAYS_INLINE void thrust_vector_to_attitude(const ThrustExtractionCoeffs<T>&
   out.u4 = u4;
   out.u_used = Vec3<T>(ux, uy, uz);
   const T a = ux * sp - uy * cp, b = ux * cp + uy * sp;
-  // phi_d = atan2(a, sqrt(b^2 + uz^2)), theta_d = atan2(b, uz) = atan(b/uz) since uz >= uz_min > 0.
-  m::atan2_2(a, std::sqrt(b * b + uz * uz), b, uz, out.phi_d, out.theta_d);
+  // phi_d = atan2(a, sqrt(b^2 + uz^2)), theta_d = atan2(b, uz) = atan(b/uz) since uz >= uz_min > 0
+  // (params_problem checks uz_min > 0): both x >= 0, so no x < 0 quadrant step.
+  m::atan2_2_x_nonneg(a, std::sqrt(b * b + uz * uz), b, uz, out.phi_d, out.theta_d);
 }
 
 // The same from psi (inlined: one call, as before the sin/cos form).
