@@ -2,12 +2,14 @@
 // float->int conversions). Each has a stated domain and an accuracy bound tested in
 // tests/unit/test_fast_math.cpp:
 //   fast_log2(x)          x > 0 normal         abs error <= 2e-7 + 6e-8 |log2 x| (result rounding)
+//   fast_log2_abs_floored(x)  fast_log2(max(|x|, 2^-60)), bit for bit (NaN: the floor)
 //   fast_exp2_in_range(y) y in [-126, 127]     rel error <= 3e-7 (no clamp: callers bound y)
 //   fast_exp2_64ths(z)    2^(z/64), z/64 in [-126, 127]: the same
 //   fast_exp2(y)          any y                the same, y clamped to [-126, 127] first
 //   fast_pow(x, r)        x >= 0, |r log2 x| <= 126  rel error <= 2e-6 + 2e-7 |r log2 x|
 //   fast_exp(x)           x in [-87, 88]       rel error <= 3e-7 + 7e-8 |x| (clamped outside)
 //   fast_atan2(y, x)      any finite y, x      abs error <= 4e-7 rad
+//   fast_atan2_2_x_nonneg two fast_atan2, bit for bit, for x0, x1 not < 0
 //   fast_asin(x)          x in [-1, 1] (clamped)  abs error <= 1e-6 rad
 //   fast_sincos(a)        |a| <= 1e4 rad       abs error <= 1e-7 (0 beyond: NaN, Inf, huge)
 //   fast_sincos3          three fast_sincos, bit for bit, branch-free
@@ -112,13 +114,23 @@ constexpr float kRoundMagic = 12582912.0f;  // 1.5 * 2^23: x + magic rounds x to
 // the centre of m's 64th, so v = (m - c)/c has |v| <= 1/129 (m - c is exact) and
 // log2 m = log2 c + log2(1 + v). The series of log2(1 + v) to v^3 leaves v^4/(4 ln2) < 2e-9.
 // No division, no branch. For x > 0 normal (callers pass |x| floored: see qc::log2_abs).
-QC_ALWAYS_INLINE float fast_log2(float x) {
-  const std::uint32_t u = detail::bits(x);
+QC_ALWAYS_INLINE float fast_log2_bits(std::uint32_t u) {  // fast_log2 of the float with bits u
   const detail::Log2Entry& t = detail::kLog2Table.e[(u >> 17) & 63u];
   const float m = detail::from_bits((u & 0x007FFFFFu) | 0x3F800000u);
   const float v = (m - t.c) * t.inv_c;
   const float log2_1pv = v * (1.44269504f + v * (-0.721347520f + v * 0.480898347f));
   return float(int(u >> 23) - 127) + (t.log2_c + log2_1pv);  // one rounding at |result|
+}
+QC_ALWAYS_INLINE float fast_log2(float x) { return fast_log2_bits(detail::bits(x)); }
+
+// fast_log2(max(|x|, 2^-60)), with 0, denormals and NaN at the floor too (qc::log2_abs's
+// float), the floor tested on |x|'s bits: |x| >= 2^-60 (and not NaN) iff they lie in
+// [0x21800000 (2^-60), 0x7F800000 (Inf)], one unsigned compare (no FP compare; GCC takes the
+// floor by a branch to the constant -60).
+QC_ALWAYS_INLINE float fast_log2_abs_floored(float x) {
+  constexpr std::uint32_t kFloor = 0x21800000u;  // 2^-60
+  const std::uint32_t u = detail::bits(x) & 0x7FFFFFFFu;
+  return fast_log2_bits(u - kFloor <= 0x7F800000u - kFloor ? u : kFloor);
 }
 
 // 2^y = 2^e 2^(i/64) 2^(r/64): z = 64 y (exact), n = round(z) by the magic-number addition (no
@@ -173,9 +185,10 @@ QC_ALWAYS_INLINE Atan2Reduced atan2_reduce(float ay, float ax) {
   const bool swap = ay > ax;
   return {swap ? ax / ay : ay / ax, swap};
 }
-QC_ALWAYS_INLINE float atan2_quadrant(float a, bool swap, float y, float x) {
+// XMayBeNegative = false: the x < 0 step is left out (callers whose x is never < 0: the same value).
+template <bool XMayBeNegative = true> QC_ALWAYS_INLINE float atan2_quadrant(float a, bool swap, float y, float x) {
   if (swap) a = 1.57079633f - a;
-  if (x < 0.0f) a = 3.14159265f - a;
+  if (XMayBeNegative && x < 0.0f) a = 3.14159265f - a;
   return y < 0.0f ? -a : a;
 }
 }  // namespace detail
@@ -190,12 +203,18 @@ inline float fast_atan2(float y, float x) {
 // Two fast_atan2 at once, bit for bit (Eq.(39) and the attitude filter need two each): the
 // same operations in one block, so the kernel's constants load once for both, and (0, 0) is a
 // select of 0 after the fact instead of an early return.
+// XMayBeNegative = false: for x0, x1 never < 0 (>= 0, -0 or NaN), without the x < 0 quadrant
+// step (the same values there: fast_atan2_2_x_nonneg).
+template <bool XMayBeNegative = true>
 QC_ALWAYS_INLINE void fast_atan2_2(float y0, float x0, float y1, float x1, float& a0, float& a1) {
   const float ay0 = std::fabs(y0), ax0 = std::fabs(x0), ay1 = std::fabs(y1), ax1 = std::fabs(x1);
   const detail::Atan2Reduced r0 = detail::atan2_reduce(ay0, ax0), r1 = detail::atan2_reduce(ay1, ax1);
   const float k0 = atan_kernel(r0.z), k1 = atan_kernel(r1.z);
-  a0 = !(ay0 > 0.0f) && !(ax0 > 0.0f) ? 0.0f : detail::atan2_quadrant(k0, r0.swap, y0, x0);
-  a1 = !(ay1 > 0.0f) && !(ax1 > 0.0f) ? 0.0f : detail::atan2_quadrant(k1, r1.swap, y1, x1);
+  a0 = !(ay0 > 0.0f) && !(ax0 > 0.0f) ? 0.0f : detail::atan2_quadrant<XMayBeNegative>(k0, r0.swap, y0, x0);
+  a1 = !(ay1 > 0.0f) && !(ax1 > 0.0f) ? 0.0f : detail::atan2_quadrant<XMayBeNegative>(k1, r1.swap, y1, x1);
+}
+QC_ALWAYS_INLINE void fast_atan2_2_x_nonneg(float y0, float x0, float y1, float x1, float& a0, float& a1) {
+  fast_atan2_2<false>(y0, x0, y1, x1, a0, a1);
 }
 
 inline float fast_atan(float z) { return fast_atan2(z, 1.0f); }
