@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <limits>
 
 #include "qc/core/fast_math.hpp"
 #include "qc/core/math.hpp"
@@ -262,4 +263,16 @@ TEST(FastMath, TablesMatchLibm) {
     EXPECT_EQ(f::detail::kSinTable.e[i], float(i % 128 < 64 ? mirror : -mirror)) << i;
     EXPECT_NEAR(f::detail::kSinTable.e[i], std::sin(i * (3.14159265358979323846 / 64.0)), 3e-8) << i;
   }
+}
+
+// mul_no_mla only keeps the compiler from merging the product into VMLA: the plain product.
+TEST(FastMath, MulNoMlaIsThePlainProduct) {
+  const float xs[] = {0.0f, -0.0f, 1e-30f, 3.5f, -7.25e5f, 1e30f, std::numeric_limits<float>::infinity(),
+                      std::numeric_limits<float>::quiet_NaN()};
+  for (float a : xs)
+    for (float b : xs) {
+      const float want = a * b, got = qc::mul_no_mla(a, b);
+      if (std::isnan(want)) EXPECT_TRUE(std::isnan(got));
+      else EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << a << " * " << b;
+    }
 }

@@ -21,3 +21,17 @@
 #define QC_LIKELY(x) (x)
 #define QC_NOINLINE
 #endif
+
+// A float product the compiler may not merge with the following add into VMLA/VMLS (the
+// unfused multiply-accumulate: the same value, but 3 cycles on the Cortex-M4 against 1 + 1 for
+// VMUL + VADD, TRM Table 7-1, and its accumulator must be copied into the destination first).
+// An empty asm on the product's register; on other targets the plain product.
+namespace qc {
+inline __attribute__((always_inline)) float mul_no_mla(float a, float b) {
+  float p = a * b;
+#if defined(__GNUC__) && defined(__arm__) && defined(__ARM_FP)
+  __asm__("" : "+t"(p));
+#endif
+  return p;
+}
+}  // namespace qc

@@ -118,7 +118,7 @@ QC_ALWAYS_INLINE float fast_log2_bits(std::uint32_t u) {  // fast_log2 of the fl
   const detail::Log2Entry& t = detail::kLog2Table.e[(u >> 17) & 63u];
   const float m = detail::from_bits((u & 0x007FFFFFu) | 0x3F800000u);
   const float v = (m - t.c) * t.inv_c;
-  const float log2_1pv = v * (1.44269504f + v * (-0.721347520f + v * 0.480898347f));
+  const float log2_1pv = mul_no_mla(v, 1.44269504f + mul_no_mla(v, -0.721347520f + mul_no_mla(v, 0.480898347f)));
   return float(int(u >> 23) - 127) + (t.log2_c + log2_1pv);  // one rounding at |result|
 }
 QC_ALWAYS_INLINE float fast_log2(float x) { return fast_log2_bits(detail::bits(x)); }
@@ -142,7 +142,7 @@ QC_ALWAYS_INLINE float fast_exp2_64ths(float z) {  // 2^(z/64), z = 64 y in [-80
   const float t = z + detail::kRoundMagic;
   const std::uint32_t n_bits = detail::bits(t);  // 0x4B400000 + n: low bits are n (two's complement)
   const float r = z - (t - detail::kRoundMagic);
-  const float er = 1.0f + r * (0.0108304247f + r * 5.86490496e-5f);  // ln2/64, (ln2/64)^2/2
+  const float er = 1.0f + mul_no_mla(r, 0.0108304247f + mul_no_mla(r, 5.86490496e-5f));  // ln2/64, (ln2/64)^2/2
   // (n div 64) << 23 from n_bits's bits 6..14 (the 0x4B400000 offset shifts out entirely): two
   // shifts with immediates, so no register holds a mask.
   const std::uint32_t scale = detail::bits(detail::kExp2Table.e[n_bits & 63u]) + ((n_bits >> 6) << 23);
