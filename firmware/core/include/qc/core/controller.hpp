@@ -151,19 +151,7 @@ template <class T> class Controller {
     if (p_.controller == ControllerKind::Nftsmc) {
       position_nftsmc(position_, x.pos, x.vel, ref, drift, o.d_hat, o.law);
     } else {
-      switch (p_.controller) {
-        case ControllerKind::Nftsmc:
-          break;
-        case ControllerKind::IbsSmc:
-          o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, zero3<T>());
-          break;
-        case ControllerKind::Smc:
-          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, zero3<T>());
-          break;
-        case ControllerKind::SmcNdo:
-          o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
-          break;
-      }
+      baseline_position_law(x, ref, drift);
     }
     if (trig) thrust_vector_to_attitude(thrust_, o.law.u, trig->sp, trig->cp, o.thrust);
     else thrust_vector_to_attitude(thrust_, o.law.u, x.euler(2), o.thrust);
@@ -174,6 +162,25 @@ template <class T> class Controller {
                            o.thrust.tilt_limited || !(std::fabs(o.law.u(1)) < lim(1)),
                            o.thrust.uz_floored || !(std::fabs(o.law.u(2)) < lim(2))};
       ibs_advance(st_.ibs_position, p_.ibs_position.gains, o.law.e, outer_dt_, sat);
+    }
+  }
+
+  // The baselines' position laws (out of line, drift by value: on the paper's path drift then
+  // stays in registers instead of being stored for them).
+  QC_NOINLINE void baseline_position_law(const State<T>& x, const Reference<T>& ref, const Vec3<T> drift) {
+    OuterOutput<T>& o = st_.outer;
+    switch (p_.controller) {
+      case ControllerKind::Nftsmc:
+        break;
+      case ControllerKind::IbsSmc:
+        o.law = position_ibs_smc(p_.ibs_position, st_.ibs_position, x.pos, x.vel, ref, drift, zero3<T>());
+        break;
+      case ControllerKind::Smc:
+        o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, zero3<T>());
+        break;
+      case ControllerKind::SmcNdo:
+        o.law = position_smc(p_.smc_position, x.pos, x.vel, ref, drift, o.d_hat);
+        break;
     }
   }
 
