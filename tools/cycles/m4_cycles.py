@@ -486,9 +486,10 @@ class Analysis:
             if inl[a]:
                 cur = active + tuple(b for b in inl[a] if b not in active)
             if ins.is_branchy() and ins.name in ("bl", "blx") and taken:
+                # the callee counts for the caller's blocks, the inlined ones included (a libm
+                # call from the inlined position law is the position law's), and for its own
                 lab = self.label_of(nxt)
-                if lab and lab not in active:
-                    active = active + (lab,)
+                active = cur + ((lab,) if lab and lab not in cur else ())
                 stack.append((a + ins.size, active))
             is_math = ins.kind == "fp14" or a in self.kernel_addrs or self.is_lib_math(a)
             for p, pess in ((0, False), (1, True)):
