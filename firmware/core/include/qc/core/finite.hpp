@@ -7,14 +7,17 @@
 
 namespace qc {
 
+// The bits of a float with the sign shifted out: the magnitude's order, NaN's above Inf's.
+inline std::uint32_t abs_bits_shifted(float x) {
+  std::uint32_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b << 1;
+}
+
 // std::isfinite(x); for float by the bits: Inf and NaN have all exponent bits set, i.e.
 // (bits << 1) >= 0xff000000.
 template <class T> inline bool finite_bits(T x) { return std::isfinite(x); }
-template <> inline bool finite_bits<float>(float x) {
-  std::uint32_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return (b << 1) < 0xff000000u;
-}
+template <> inline bool finite_bits<float>(float x) { return abs_bits_shifted(x) < 0xff000000u; }
 
 // x if finite, else 0.
 template <class T> inline T finite_or_zero(T x) { return finite_bits(x) ? x : T(0); }
@@ -24,16 +27,10 @@ template <class T> inline T finite_or_zero(T x) { return finite_bits(x) ? x : T(
 // above_threshold(limit), the least such value (a NaN limit: none, UINT32_MAX; a negative one:
 // every x, 0). Only the threshold is built from the limit, once.
 inline std::uint32_t above_threshold(float limit) {
-  std::uint32_t b;
-  std::memcpy(&b, &limit, sizeof b);
   if (std::isnan(limit)) return 0xffffffffu;
   if (limit < 0.0f) return 0u;
-  return (b << 1) + 1u;  // -0 as +0; +Inf: (0xff000000 + 1), above every finite x
+  return abs_bits_shifted(limit) + 1u;  // -0 as +0; +Inf: (0xff000000 + 1), above every finite x
 }
-inline bool above_bits(float x, std::uint32_t threshold) {
-  std::uint32_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return (b << 1) >= threshold;
-}
+inline bool above_bits(float x, std::uint32_t threshold) { return abs_bits_shifted(x) >= threshold; }
 
 }  // namespace qc

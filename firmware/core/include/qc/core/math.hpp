@@ -133,9 +133,9 @@ QC_ALWAYS_INLINE void fractional_power3(const AbsPower<float>& p, float x0, floa
   float e0 = p.r * fast::fast_log2_abs_floored(x0), e1 = p.r * fast::fast_log2_abs_floored(x1),
         e2 = p.r * fast::fast_log2_abs_floored(x2);
   if (!p.exp2_in_range) {  // fast_exp2's clamp
-    e0 = e0 < -126.0f ? -126.0f : (e0 > 127.0f ? 127.0f : e0);
-    e1 = e1 < -126.0f ? -126.0f : (e1 > 127.0f ? 127.0f : e1);
-    e2 = e2 < -126.0f ? -126.0f : (e2 > 127.0f ? 127.0f : e2);
+    e0 = clamp(e0, -126.0f, 127.0f);
+    e1 = clamp(e1, -126.0f, 127.0f);
+    e2 = clamp(e2, -126.0f, 127.0f);
   }
   y0 = fast::fast_exp2_in_range(e0);
   y1 = fast::fast_exp2_in_range(e1);
