@@ -27,18 +27,20 @@ ControlTask<T>::ControlTask(hal::Hal& hal, const Params<T>& params, const TaskCo
   prepare_outer_reference(0);  // tick 0 is an outer-loop tick
 }
 
-// The reference at the outer-loop tick `tick` into the record the ticks do not read.
-template <class T> void ControlTask<T>::prepare_outer_reference(std::uint32_t tick) {
-  Reference<T>& r = *other_reference();
-  trajectory_at_tick(tick, r);
+// The mission reference (trajectory plus offset) at a tick into r.
+template <class T> QC_ALWAYS_INLINE void ControlTask<T>::mission_reference(std::uint32_t tick, Reference<T>& r) const {
+  // t in T: float keeps whole ticks exactly to 2^24 ticks, then rounds t by 6e-8 relative.
+  trajectory_at_phase(ctrl_.params().trajectory, phase_at<T>(phase_clock_, tick), T(tick) * dt_, r);
   r.pos += offset_;
 }
 
-// The mission reference (trajectory plus offset) at this tick into *ref_.
-template <class T> void ControlTask<T>::mission_reference_at_tick() {
-  trajectory_at_tick(stats_.ticks, *ref_);
-  ref_->pos += offset_;
+// The reference at the outer-loop tick `tick` into the record the ticks do not read.
+template <class T> void ControlTask<T>::prepare_outer_reference(std::uint32_t tick) {
+  mission_reference(tick, *other_reference());
 }
+
+// The mission reference (trajectory plus offset) at this tick into *ref_.
+template <class T> void ControlTask<T>::mission_reference_at_tick() { mission_reference(stats_.ticks, *ref_); }
 
 // Between ticks: a disarm in Descend leaves the Descend reference, so the mission's is restored
 // (tick() restores it when it leaves Descend itself).
@@ -52,12 +54,6 @@ template <class T> void ControlTask<T>::disarm() {
 template <class T> void ControlTask<T>::set_position_offset(const Vec3<T>& offset) {
   offset_ = offset;
   prepare_outer_reference(next_phase_zero_tick(stats_.ticks, outer_phase_, cfg_.outer_divider));
-}
-
-// The trajectory at a tick into r, without the offset.
-template <class T> QC_ALWAYS_INLINE void ControlTask<T>::trajectory_at_tick(std::uint32_t tick, Reference<T>& r) const {
-  // t in T: float keeps whole ticks exactly to 2^24 ticks, then rounds t by 6e-8 relative.
-  trajectory_at_phase(ctrl_.params().trajectory, phase_at<T>(phase_clock_, tick), T(tick) * dt_, r);
 }
 
 // Validate the samples; a rejected or missing sample is replaced by propagating the last good

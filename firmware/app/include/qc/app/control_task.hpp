@@ -95,7 +95,7 @@ template <class T> class ControlTask {
 
  private:
   void update_estimate();
-  void trajectory_at_tick(std::uint32_t tick, Reference<T>& r) const;
+  void mission_reference(std::uint32_t tick, Reference<T>& r) const;
   void mission_reference_at_tick();
   void prepare_outer_reference(std::uint32_t tick);
   Reference<T>* other_reference() { return ref_ == &refs_[0] ? &refs_[1] : &refs_[0]; }
